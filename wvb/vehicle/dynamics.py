@@ -106,7 +106,7 @@ def vehicle_accelerations(t, X, V, S, A, Sdot, tr, ct, irr_t, ext, speed, x_fron
     and cs_ (from :func:`contact_scratch`) scratch. Returns index+1 of the first wheelset that left the contact table, else 0.
     """
     (minv, body_dof, body_mass, el_idx, el_G, comp_el, comp_axis, comp_law, comp_par, comp_tab, table, comp_state,
-     ws_dof, ws_x, ws_r0, comp_nl, lin_p, lin_i, lin_k, lin_c) = tr
+     ws_dof, ws_x, ws_r0, comp_nl, lin_p, lin_i, lin_k, lin_c, lin_car, lin_TK, lin_TC) = tr
     ctab, y0, dy, Gm, mu, law, b = ct
     omega, zeta, line = br
     nm = omega.shape[0]
@@ -118,7 +118,7 @@ def vehicle_accelerations(t, X, V, S, A, Sdot, tr, ct, irr_t, ext, speed, x_fron
     for i in range(Sdot.shape[0]):
         Sdot[i] = 0.0
     K.element_forces(X, V, S, A, Sdot, el_idx, el_G, comp_el, comp_axis, comp_law, comp_par, comp_tab, table,
-                     comp_state, fout, comp_nl, lin_p, lin_i, lin_k, lin_c)
+                     comp_state, fout, comp_nl, lin_p, lin_i, lin_k, lin_c, lin_car, lin_TK, lin_TC)
     for bdy in range(body_dof.shape[0]):
         iz = body_dof[bdy, 2]
         if iz >= 0:
@@ -211,7 +211,7 @@ def vehicle_steps(X, V, S, A, Aprev, t0, dt, nsteps, step0, every, rec, Xo, Vo, 
     wout = np.zeros((nw, 2, K.N_WOUT))
     fout = np.zeros(nc)
     Sdot = np.zeros(S.shape[0])
-    work = np.zeros((3, K.N_COLS))
+    work = np.zeros((3, K.N_KCOLS))
     bw = np.zeros((6, nm))
     cs_ = contact_scratch(nw, ct[4], nm)
     Q = np.zeros(nm)
@@ -297,11 +297,13 @@ def train_tuple(tr: TrainArrays):
     return (tr.minv, tr.body_dof, tr.body_mass, tr.el_idx, tr.el_G, tr.comp_el, tr.comp_axis, tr.comp_law,
             tr.comp_par, tr.comp_tab.astype(np.int64), tr.table if len(tr.table) else np.zeros((2, 2)), tr.comp_state,
             tr.ws_dof, tr.ws_x, tr.ws_r0, tr.comp_nl.astype(np.int64), tr.lin_indptr.astype(np.int64),
-            tr.lin_indices.astype(np.int64), tr.lin_K.astype(float), tr.lin_C.astype(float))
+            tr.lin_indices.astype(np.int64), tr.lin_K.astype(float), tr.lin_C.astype(float),
+            np.ascontiguousarray(tr.lin_car, np.int64), np.ascontiguousarray(tr.lin_TK, float),
+            np.ascontiguousarray(tr.lin_TC, float))
 
 
 def contact_tuple(cm: ContactModel):
-    return (np.ascontiguousarray(cm.table, float), float(cm.y0), float(cm.dy), float(cm.shear_modulus), float(cm.mu),
+    return (K.kernel_table(cm.table), float(cm.y0), float(cm.dy), float(cm.shear_modulus), float(cm.mu),
             int(cm.law), float(cm.half_gauge))
 
 
@@ -391,7 +393,7 @@ class VehicleSystem:
         wout = np.zeros((len(tr.ws_x), 2, K.N_WOUT))
         fout = np.zeros(len(tr.comp_el))
         bad = vehicle_accelerations(float(t), np.asarray(X, float), np.asarray(V, float), S, A, Sdot, *self.args(),
-                                    wout, fout, np.zeros((3, K.N_COLS)), np.zeros((6, self.n_modes)),
+                                    wout, fout, np.zeros((3, K.N_KCOLS)), np.zeros((6, self.n_modes)),
                                     contact_scratch(len(tr.ws_x), self.contact.mu, self.n_modes))
         return A, Sdot, wout, fout, bad
 

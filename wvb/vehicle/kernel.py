@@ -31,17 +31,38 @@ from wvb.vehicle.model import BUMP, LINEAR, MAXWELL, TABLE
 TABLE_COLUMNS = ("r_L", "r_R", "delta_L", "delta_R", "yc_L", "yc_R", "K_L", "K_R", "a_L", "b_L", "a_R", "b_R",
                  "C11_L", "C22_L", "C23_L", "C33_L", "C11_R", "C22_R", "C23_R", "C33_R", "z0", "phi0")
 N_COLS = len(TABLE_COLUMNS)
+# columns the kernel derives from them once (:func:`kernel_table`): K^{1/3} (so that N^{1/3} = K^{1/3} δn^{1/2}
+# needs no cube root per step) and sin δ, cos δ per side
+KERNEL_COLUMNS = TABLE_COLUMNS + ("Kc_L", "Kc_R", "sin_L", "sin_R", "cos_L", "cos_R")
+N_KCOLS = len(KERNEL_COLUMNS)
 # per-wheel outputs: N, Fx, Fy (contact frame), F_lat, F_vert (global, on the wheel), ξx, ξy, spin, lift-off
 WHEEL_OUT = ("N", "Fx", "Fy", "F_lat", "F_vert", "creep_x", "creep_y", "spin", "lift_off")
 N_WOUT = len(WHEEL_OUT)
 
 
+@njit(cache=True, fastmath=True)
+def car_linear_forces(X, Vel, Q, lin_car, TK, TC):
+    """Q −= K X + C Ẋ over each car's own state range with its type's dense blocks (``model.linear_matrices``)."""
+    for ci in range(lin_car.shape[0]):
+        f0, m, ty = lin_car[ci, 0], lin_car[ci, 1], lin_car[ci, 2]
+        Kt = TK[ty]
+        Ct = TC[ty]
+        x = X[f0:f0 + m]
+        v = Vel[f0:f0 + m]
+        for r in range(m):
+            acc = 0.0
+            for c in range(m):
+                acc += Kt[r, c] * x[c] + Ct[r, c] * v[c]
+            Q[f0 + r] -= acc
+
+
 @njit(cache=True)
 def element_forces(X, Vel, S, Q, Sdot, el_idx, el_G, comp_el, comp_axis, comp_law, comp_par, comp_tab, table,
-                   comp_state, fout, comp_nl, indptr, indices, Kd, Cd):
-    """Add suspension forces to Q: the linear components as −(K X + C Ẋ) with the CSR matrices
-    (indptr, indices, Kd, Cd), the nonlinear ones (``comp_nl``) as −Gᵀ f with fout[c] = f; damper-state
-    rates into Sdot."""
+                   comp_state, fout, comp_nl, indptr, indices, Kd, Cd, lin_car, TK, TC):
+    """Add suspension forces to Q: the linear components as −(K X + C Ẋ) (dense per-car blocks
+    lin_car/TK/TC, CSR indptr, indices, Kd, Cd between cars), the nonlinear ones (``comp_nl``) as −Gᵀ f with
+    fout[c] = f; damper-state rates into Sdot."""
+    car_linear_forces(X, Vel, Q, lin_car, TK, TC)
     for r in range(indptr.shape[0] - 1):
         acc = 0.0
         for p in range(indptr[r], indptr[r + 1]):
@@ -96,9 +117,16 @@ def element_forces(X, Vel, S, Q, Sdot, el_idx, el_G, comp_el, comp_axis, comp_la
                 Q[i] -= el_G[e, a, j] * f
 
 
+def kernel_table(table: np.ndarray) -> np.ndarray:
+    """The contact table (ny, N_COLS) with the derived ``KERNEL_COLUMNS`` appended (ny, N_KCOLS)."""
+    t = np.asarray(table, float)
+    return np.ascontiguousarray(np.column_stack([t, np.cbrt(t[:, 6:8]), np.sin(t[:, 2:4]), np.cos(t[:, 2:4])]))
+
+
 @njit(cache=True)
 def lookup(tab, y0, dy, y, row):
-    """Linear interpolation of the contact table at y_rel [m] into row (N_COLS,); False outside the table."""
+    """Linear interpolation of the contact table at y_rel [m] into row (tab.shape[1],); False outside the
+    table."""
     ny = tab.shape[0]
     s = (y - y0) / dy
     if s < 0.0 or s > ny - 1:
@@ -148,7 +176,8 @@ def wheel_contacts(y, z, phi, psi, yd, zd, phid, psid, rail, speed, r0, ctab, y0
     k0 (left) and k0 + 1 (right) of cw (N_CW, n). Returns False if y_rel left the contact table.
 
     y, z, φ, ψ and rates: wheelset DOFs [m, rad]; rail (8,): lateral and vertical position of the track
-    centre, cross-level roll φ_t, yaw ψ_t, and their time derivatives [m, rad, m/s, rad/s].
+    centre, cross-level roll φ_t, yaw ψ_t, and their time derivatives [m, rad, m/s, rad/s]; ctab the kernel
+    table (:func:`kernel_table`), row (N_KCOLS,) scratch.
     """
     y_rel = y - rail[0]
     z_rel = z - rail[1]
@@ -158,17 +187,25 @@ def wheel_contacts(y, z, phi, psi, yd, zd, phid, psid, rail, speed, r0, ctab, y0
     zd_rel = zd - rail[5]
     phid_rel = phid - rail[6]
     ok = lookup(ctab, y0, dy, y_rel, row)
+    st = np.sin(rail[2])
+    ct = np.cos(rail[2])
     for s in range(2):
         k = k0 + s
         r = row[0 + s]
-        dl = row[2 + s] + (rail[2] if s == 0 else -rail[2])
         yc = row[4 + s]
-        sn = np.sin(dl)
-        cs = np.cos(dl)
+        # sin, cos of the table's δ (interpolated as a unit vector, renormalized), turned by ±φ_t
+        s0 = row[N_COLS + 2 + s]
+        c0 = row[N_COLS + 4 + s]
+        inv = 1.0 / np.sqrt(s0 * s0 + c0 * c0)
+        s0 *= inv
+        c0 *= inv
+        sg = 1.0 if s == 0 else -1.0  # sin γ = ±sin δ; δ_L + φ_t, δ_R − φ_t
+        sn = s0 * ct + sg * c0 * st
+        cs = c0 * ct - sg * s0 * st
         pen = ((row[20] + row[21] * yc) - (z_rel + phi_rel * yc)) * cs
-        N = row[6 + s] * pen * np.sqrt(pen) if pen > 0.0 else 0.0
-        n13 = np.cbrt(N)
-        sg = 1.0 if s == 0 else -1.0  # sin γ = ±sin δ
+        sq = np.sqrt(pen) if pen > 0.0 else 0.0
+        N = row[6 + s] * pen * sq
+        n13 = row[N_COLS + s] * sq  # N^{1/3} = K^{1/3} δn^{1/2}
         cw[CW_N, k] = N
         cw[CW_A, k] = row[8 + 2 * s] * n13
         cw[CW_B, k] = row[9 + 2 * s] * n13

@@ -83,8 +83,13 @@ class TrainArrays:
     car_mass: np.ndarray = field(default_factory=lambda: np.zeros(0))
     car_front: np.ndarray = field(default_factory=lambda: np.zeros(0))
     car_length: np.ndarray = field(default_factory=lambda: np.zeros(0))
-    # the linear components summed into sparse (CSR) stiffness and damping over the state
+    # the linear components summed into stiffness and damping over the state: one dense (m, m) pair per
+    # distinct car (``lin_car`` rows [first state index, size, type]; ``lin_TK``, ``lin_TC`` (n_types, m, m)),
+    # and CSR for whatever couples different cars
     comp_nl: np.ndarray = field(default_factory=lambda: np.zeros(0, int))
+    lin_car: np.ndarray = field(default_factory=lambda: np.zeros((0, 3), np.int64))
+    lin_TK: np.ndarray = field(default_factory=lambda: np.zeros((0, 1, 1)))
+    lin_TC: np.ndarray = field(default_factory=lambda: np.zeros((0, 1, 1)))
     lin_indptr: np.ndarray = field(default_factory=lambda: np.zeros(1, int))
     lin_indices: np.ndarray = field(default_factory=lambda: np.zeros(0, int))
     lin_K: np.ndarray = field(default_factory=lambda: np.zeros(0))
@@ -166,7 +171,7 @@ def compile_train(cars: list[VehicleSpec], offset: int = 0, gap: float = 0.0) ->
     ws_car = np.array([w[3] for w in ws_rows], int)
     car_mass = np.array(car_mass)
     ws_per_car = np.bincount(ws_car, minlength=len(cars))
-    lin = linear_matrices(el_rows, comps, n)
+    lin = linear_matrices(el_rows, comps, n, car_dof)
     arrays = TrainArrays(
         n_dof=n_dof, offset=offset, minv=1.0 / mass_diag, mass_diag=mass_diag,
         body_dof=np.array([r["dof"] for r in body_rows], int).reshape(nb, 6),
@@ -190,9 +195,11 @@ def compile_train(cars: list[VehicleSpec], offset: int = 0, gap: float = 0.0) ->
     return arrays
 
 
-def linear_matrices(el_rows, comps, n: int) -> dict:
-    """CSR stiffness K = Σ Gᵀ k G and damping C = Σ Gᵀ c G [N/m, N s/m …] of the linear components, over
-    state indices 0 … n − 1 (with the same sparsity pattern)."""
+def linear_matrices(el_rows, comps, n: int, car_dof: list) -> dict:
+    """Stiffness K = Σ Gᵀ k G and damping C = Σ Gᵀ c G [N/m, N s/m …] of the linear components over state
+    indices 0 … n − 1: the diagonal block of each car (state range car_dof[c] = (first, end)) as a dense
+    matrix shared by all cars with identical blocks (a train has few car types; dense rows vectorize and
+    the few distinct blocks stay in cache), the rest (elements between cars) as CSR."""
     import scipy.sparse as sp
 
     rows, cols, kv, cv = [], [], [], []
@@ -210,13 +217,33 @@ def linear_matrices(el_rows, comps, n: int) -> dict:
     if not rows:
         return {}
     r, q = np.concatenate(rows), np.concatenate(cols)
-    # same coordinates → same CSR pattern (explicit zeros are kept)
-    Km = sp.csr_matrix((np.concatenate(kv), (r, q)), shape=(n, n))
-    Cm = sp.csr_matrix((np.concatenate(cv), (r, q)), shape=(n, n))
-    if not (np.array_equal(Km.indptr, Cm.indptr) and np.array_equal(Km.indices, Cm.indices)):
-        raise RuntimeError("stiffness and damping patterns differ")
-    return {"lin_indptr": Km.indptr.astype(np.int64), "lin_indices": Km.indices.astype(np.int64),
-            "lin_K": Km.data, "lin_C": Cm.data}
+    Km = sp.csr_matrix((np.concatenate(kv), (r, q)), shape=(n, n)).tolil()
+    Cm = sp.csr_matrix((np.concatenate(cv), (r, q)), shape=(n, n)).tolil()
+    size = max((b - a for a, b in car_dof), default=1)
+    types, keys, lin_car = [], {}, []
+    for a, b in car_dof:
+        blk = (Km[a:b, a:b].toarray(), Cm[a:b, a:b].toarray())
+        key = (b - a, blk[0].tobytes(), blk[1].tobytes())
+        if key not in keys:
+            keys[key] = len(types)
+            types.append(blk)
+        lin_car.append((a, b - a, keys[key]))
+        Km[a:b, a:b] = 0.0
+        Cm[a:b, a:b] = 0.0
+    TK = np.zeros((len(types), size, size))
+    TC = np.zeros_like(TK)
+    for t, (k, c) in enumerate(types):
+        TK[t, :len(k), :len(k)] = k
+        TC[t, :len(c), :len(c)] = c
+    # the remainder, on the union of both patterns
+    Kr, Cr = Km.tocsr(), Cm.tocsr()
+    Kr.eliminate_zeros(), Cr.eliminate_zeros()
+    pat = (abs(Kr) + abs(Cr)).tocsr()
+    pat.sort_indices()
+    rr = np.repeat(np.arange(n), np.diff(pat.indptr))
+    return {"lin_indptr": pat.indptr.astype(np.int64), "lin_indices": pat.indices.astype(np.int64),
+            "lin_K": Kr.toarray()[rr, pat.indices], "lin_C": Cr.toarray()[rr, pat.indices],
+            "lin_car": np.array(lin_car, np.int64).reshape(-1, 3), "lin_TK": TK, "lin_TC": TC}
 
 
 def suspension_forces(tr: TrainArrays, X: np.ndarray, V: np.ndarray, F: np.ndarray) -> np.ndarray:
