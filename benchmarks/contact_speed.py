@@ -122,7 +122,7 @@ def main():
 
     # accuracy of the default grid vs converged FASTSIM (200 x 200) on the same contacts
     ref = np.empty((n, 3))
-    work = np.empty((13, n))
+    work = np.empty((14, n))
     fastsim_batch_grid(ab, bb, w["N"], w["cx"], w["cy"], w["spin"], w["mu"], G, C11, C22, C23, 200, 200, ref, work)
     for nx in (8, 10, 12):
         o = np.empty((n, 3))

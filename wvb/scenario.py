@@ -248,7 +248,7 @@ class WheelRail(Strict):
     gauge: float = F(1.435, "m", gt=1.0, lt=2.0)
     back_to_back: float = F(1.360, "m", gt=1.0, lt=2.0)
     conicity: float = F(0.1, "-", gt=0, lt=1, description="equivalent conicity (conical geometry)")
-    creep_law: Literal["fastsim", "kalker-linear", "shen-hedrick-elkins"] = "fastsim"
+    creep_law: Literal["fastsim", "fastsim-table", "kalker-linear", "shen-hedrick-elkins"] = "fastsim"
     friction: float = F(0.3, "-", gt=0, le=1.0, description="wheel-rail friction coefficient")
     youngs_modulus: float = F(2.06e11, "Pa", gt=0)
     poisson: float = F(0.28, "-", gt=0, lt=0.5)

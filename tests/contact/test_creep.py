@@ -129,7 +129,7 @@ def test_fastsim_batch_kernels_agree_with_the_function():
     fastsim_batch(a, b, Nn, cx, cy, sp, mu, G, C11, C22, C23, out)
     np.testing.assert_allclose(out.T, ref, rtol=1e-12)
     out2 = np.empty((n, 3))
-    fastsim_batch_grid(a, b, Nn, cx, cy, sp, mu, G, C11, C22, C23, 10, 10, out2, np.empty((13, n)))
+    fastsim_batch_grid(a, b, Nn, cx, cy, sp, mu, G, C11, C22, C23, 10, 10, out2, np.empty((14, n)))
     np.testing.assert_allclose(out, out2, rtol=1e-12, atol=1e-9)
 
 

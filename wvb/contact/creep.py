@@ -282,51 +282,45 @@ def polach(a, b, normal_force, creepage_x, creepage_y, spin, mu, shear_modulus, 
 # ----------------------------------------------------------------------------------------------- FASTSIM
 
 
-@njit(cache=True, fastmath=True)
-def fastsim_batch_grid(a, b, N, cx, cy, spin, mu, G, C11, C22, C23, nx, ny, out, work):
-    """FASTSIM for many contacts on an nx × ny grid (numba).
-
-    a, b [m], N [N], cx ξ [-], cy η [-], spin φ [1/m], mu [-], C11, C22, C23 [-]: arrays (n,); G [Pa]: scalar.
-    out (n, 3) receives (Fx, Fy, Mz) [N, N, N m]; work is scratch of shape (13, n) or larger. Contacts with
-    N ≤ 0 give zero. See the module docstring for the discretization.
-    """
-    n = a.shape[0]
+@njit(cache=True)
+def fastsim_pressure_sum(nx, ny):
+    """Σ (1 − x'² − y'²) dx' dy' over the cells of the nx × ny grid on the unit disc: the discrete parabolic
+    pressure integral that normalizes the traction bound (→ π/2 for a fine grid)."""
     dy = 2.0 / ny
-    S = 0.0  # Σ (1 − x'² − y'²) dx' dy' over the cells: the discrete parabolic pressure integral
+    S = 0.0
     for j in range(ny):
         yj = -1.0 + (j + 0.5) * dy
         aj = math.sqrt(1.0 - yj * yj)
         S += (4.0 / 3.0) * aj ** 3 * (1.0 + 0.5 / (nx * nx)) * dy
-    ux = work[0]
-    uy = work[1]
-    usx = work[2]
-    usy = work[3]
-    px = work[4]
-    py = work[5]
-    sfx = work[6]
-    sfy = work[7]
-    smz = work[8]
-    fx = work[9]
-    fy = work[10]
-    mz = work[11]
-    kx = work[12]
+    return S
+
+
+@njit(cache=True, fastmath=True)
+def fastsim_normalized(ux, uy, usx, usy, nx, ny, work):
+    """FASTSIM on the unit disc for many contacts (numba), in the traction unit T = μ p0.
+
+    ux = a ξ/(L1 T), uy = a η/(L2 T), usx = a b φ/(L3 T), usy = a² φ/(L3 T) [-]: arrays (n,) (the traction
+    slopes along the strips, x' = x/a, y' = y/b). work (10, n) scratch; on return rows 5…8 hold (fx, fy, ma, mb)
+    with Fx = μN fx, Fy = μN fy, Mz = μN (a ma − b mb).
+    """
+    n = ux.shape[0]
+    dy = 2.0 / ny
+    S = fastsim_pressure_sum(nx, ny)
+    px = work[0]
+    py = work[1]
+    sfx = work[2]
+    sfy = work[3]
+    smz = work[4]
+    fx = work[5]
+    fy = work[6]
+    ma = work[7]
+    mb = work[8]
+    kx = work[9]
     for w in range(n):
         fx[w] = 0.0
         fy[w] = 0.0
-        mz[w] = 0.0
-        if N[w] > 0.0:
-            # traction unit T = μ p0 (p0 of the discrete parabola); slopes dp'/dx' in units of T
-            T = mu[w] * N[w] / (a[w] * b[w] * S)
-            ux[w] = 3.0 * C11[w] * G * cx[w] / (8.0 * T)          # a ξ / (L1 T)
-            uy[w] = 3.0 * C22[w] * G * cy[w] / (8.0 * T)          # a η / (L2 T)
-            q = 4.0 * C23[w] * G * spin[w] * math.sqrt(b[w] / a[w]) / (math.pi * T)
-            usx[w] = q * b[w]                                      # a b φ / (L3 T)
-            usy[w] = q * a[w]                                      # a² φ / (L3 T)
-        else:
-            ux[w] = 0.0
-            uy[w] = 0.0
-            usx[w] = 0.0
-            usy[w] = 0.0
+        ma[w] = 0.0
+        mb[w] = 0.0
     for j in range(ny):
         yj = -1.0 + (j + 0.5) * dy
         aj = math.sqrt(1.0 - yj * yj)
@@ -362,18 +356,58 @@ def fastsim_batch_grid(a, b, N, cx, cy, spin, mu, G, C11, C22, C23, nx, ny, out,
         for w in range(n):
             fx[w] += sfx[w] * dx
             fy[w] += sfy[w] * dx
-            mz[w] += (a[w] * smz[w] - b[w] * yj * sfx[w]) * dx
+            ma[w] += smz[w] * dx
+            mb[w] += yj * sfx[w] * dx
+    sc = dy / S
     for w in range(n):
-        sc = mu[w] * N[w] / S * dy if N[w] > 0.0 else 0.0
-        out[w, 0] = fx[w] * sc
-        out[w, 1] = fy[w] * sc
-        out[w, 2] = mz[w] * sc
+        fx[w] *= sc
+        fy[w] *= sc
+        ma[w] *= sc
+        mb[w] *= sc
+
+
+@njit(cache=True)
+def fastsim_batch_grid(a, b, N, cx, cy, spin, mu, G, C11, C22, C23, nx, ny, out, work):
+    """FASTSIM for many contacts on an nx × ny grid (numba).
+
+    a, b [m], N [N], cx ξ [-], cy η [-], spin φ [1/m], mu [-], C11, C22, C23 [-]: arrays (n,); G [Pa]: scalar.
+    out (n, 3) receives (Fx, Fy, Mz) [N, N, N m]; work is scratch of shape (14, n) or larger. Contacts with
+    N ≤ 0 give zero. See the module docstring for the discretization.
+    """
+    n = a.shape[0]
+    S = fastsim_pressure_sum(nx, ny)
+    ux = work[0]
+    uy = work[1]
+    usx = work[2]
+    usy = work[3]
+    for w in range(n):
+        if N[w] > 0.0:
+            # traction unit T = μ p0 (p0 of the discrete parabola); slopes dp'/dx' in units of T
+            T = mu[w] * N[w] / (a[w] * b[w] * S)
+            ux[w] = 3.0 * C11[w] * G * cx[w] / (8.0 * T)          # a ξ / (L1 T)
+            uy[w] = 3.0 * C22[w] * G * cy[w] / (8.0 * T)          # a η / (L2 T)
+            q = 4.0 * C23[w] * G * spin[w] * math.sqrt(b[w] / a[w]) / (math.pi * T)
+            usx[w] = q * b[w]                                      # a b φ / (L3 T)
+            usy[w] = q * a[w]                                      # a² φ / (L3 T)
+        else:
+            ux[w] = 0.0
+            uy[w] = 0.0
+            usx[w] = 0.0
+            usy[w] = 0.0
+    for w in range(n, work.shape[1]):  # unused columns of a larger work array
+        ux[w] = uy[w] = usx[w] = usy[w] = 0.0
+    fastsim_normalized(ux, uy, usx, usy, nx, ny, work[4:14])
+    for w in range(n):
+        sc = mu[w] * N[w] if N[w] > 0.0 else 0.0
+        out[w, 0] = work[9, w] * sc
+        out[w, 1] = work[10, w] * sc
+        out[w, 2] = (a[w] * work[11, w] - b[w] * work[12, w]) * sc
 
 
 @njit(cache=True)
 def fastsim_batch(a, b, N, cx, cy, spin, mu, G, C11, C22, C23, out):
     """FASTSIM for many contacts on the default 10 × 10 grid (numba); arguments as :func:`fastsim_batch_grid`."""
-    work = np.empty((13, a.shape[0]))
+    work = np.empty((14, a.shape[0]))
     fastsim_batch_grid(a, b, N, cx, cy, spin, mu, G, C11, C22, C23, FASTSIM_NX, FASTSIM_NY, out, work)
 
 
@@ -400,7 +434,7 @@ def fastsim(a, b, normal_force, creepage_x, creepage_y, spin, mu, shear_modulus,
     C11, C22, C23, _ = (np.ascontiguousarray(c, dtype=float).ravel()
                         for c in kalker_coefficients(flat[0] / flat[1], nu))
     out = np.empty((flat[0].size, 3))
-    work = np.empty((13, flat[0].size))
+    work = np.empty((14, flat[0].size))
     fastsim_batch_grid(flat[0], flat[1], flat[2], flat[3], flat[4], flat[5], flat[6], float(G), C11, C22, C23,
                        int(nx), int(ny), out, work)
     res = [out[:, k].reshape(shape) for k in range(3)]

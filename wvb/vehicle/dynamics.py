@@ -39,7 +39,7 @@ class ContactModel:
     dy: float
     shear_modulus: float = 8.0e10
     mu: float = 0.3
-    law: int = 1  # 0 Kalker linear, 1 Shen–Hedrick–Elkins, 2 FASTSIM
+    law: int = 1  # 0 Kalker linear, 1 Shen–Hedrick–Elkins, 2 FASTSIM, 3 tabulated FASTSIM
     half_gauge: float = 0.7465  # m, half the distance between the rolling circles
 
     @property
@@ -99,7 +99,8 @@ def track_state(x, t, speed, irr_x0, irr_dx, irr, t_fade, b, out, tmp):
 def vehicle_accelerations(t, X, V, S, A, Sdot, tr, ct, irr_t, ext, speed, x_front0, br, wout, fout, work, bw, cs_):
     """Accelerations A of all DOFs and damper-state rates Sdot; wout (nw, 2, N_WOUT), fout (nc,).
 
-    tr: train arrays tuple; ct: (table, y0, dy, G, mu, law, half gauge); irr_t: (x0, dx, values);
+    tr: train arrays tuple; ct: (table, y0, dy, G, mu, law, half gauge, FASTSIM table tuple) (:func:`contact_tuple`);
+    irr_t: (x0, dx, values);
     ext: (ramps (ne, 3) rows [state index, force amplitude [N], ramp time [s]], history step [s], history
     state indices (nh,), histories (nh, nt) [N or N m] from t = 0) — the external (wind) forces; br: bridge (ω, ζ, line tuple of
     LineShapes.kernel_tuple) with nm = len(ω) modes first in the state (nm = 0: rigid track); bw (6, nm)
@@ -107,7 +108,7 @@ def vehicle_accelerations(t, X, V, S, A, Sdot, tr, ct, irr_t, ext, speed, x_fron
     """
     (minv, body_dof, body_mass, el_idx, el_G, comp_el, comp_axis, comp_law, comp_par, comp_tab, table, comp_state,
      ws_dof, ws_x, ws_r0, comp_nl, lin_p, lin_i, lin_k, lin_c, lin_car, lin_TK, lin_TC) = tr
-    ctab, y0, dy, Gm, mu, law, b = ct
+    ctab, y0, dy, Gm, mu, law, b, ftab = ct
     omega, zeta, line = br
     nm = omega.shape[0]
     n = X.shape[0]
@@ -169,7 +170,7 @@ def vehicle_accelerations(t, X, V, S, A, Sdot, tr, ct, irr_t, ext, speed, x_fron
                               ctab, y0, dy, row, 2 * w, cw)
         if not ok and bad == 0:
             bad = w + 1
-    K.creep_all(cw, Gm, mu, law, mu_arr, creep, cwork)
+    K.creep_all(cw, Gm, mu, law, mu_arr, creep, cwork, ftab)
     for w in range(nw):
         for j in range(4):
             Qw[j] = 0.0
@@ -189,6 +190,15 @@ def vehicle_accelerations(t, X, V, S, A, Sdot, tr, ct, irr_t, ext, speed, x_fron
     for i in range(nm, n):
         A[i] *= minv[i - nm]
     return bad
+
+
+@njit(cache=True)
+def finite(x):
+    """All entries of x finite (without a temporary array)."""
+    acc = 0.0
+    for i in range(x.shape[0]):
+        acc += x[i] * 0.0  # inf·0 and NaN·0 are NaN
+    return acc == 0.0
 
 
 @njit(cache=True)
@@ -267,7 +277,7 @@ def vehicle_steps(X, V, S, A, Aprev, t0, dt, nsteps, step0, every, rec, Xo, Vo, 
         else:
             bad = vehicle_accelerations(t, X, V, S, A, Sdot, tr, ct, irr_t, ext, speed, x_front0, br, wout, fout,
                                         work, bw, cs_)
-        if not np.all(np.isfinite(X)):
+        if not finite(X):
             return t, step, rec, 1, 0
         if bad > 0:
             return t, step, rec, 2, bad
@@ -288,7 +298,7 @@ def vehicle_steps(X, V, S, A, Aprev, t0, dt, nsteps, step0, every, rec, Xo, Vo, 
 @njit(cache=True)
 def contact_scratch(nw, mu, nm):
     """Per-wheel work arrays of the contact evaluation for nw wheelsets (friction μ, nm bridge modes)."""
-    return (np.zeros((K.N_CW, 2 * nw)), np.zeros((2 * nw, 3)), np.zeros((13, 2 * nw)), np.full(2 * nw, mu),
+    return (np.zeros((K.N_CW, 2 * nw)), np.zeros((2 * nw, 3)), np.zeros((14, 2 * nw)), np.full(2 * nw, mu),
             np.zeros(nw), np.zeros((nw, 3 * max(nm, 1))))
 
 
@@ -303,8 +313,15 @@ def train_tuple(tr: TrainArrays):
 
 
 def contact_tuple(cm: ContactModel):
+    """The contact model as the kernels' tuple; the FASTSIM table (law 3) is made on first use per process."""
+    if cm.law == 3:
+        from wvb.contact.fastsim_table import SHAPE_AXIS, TABLE_GRID, fastsim_table
+
+        ftab = (fastsim_table(), TABLE_GRID[0], TABLE_GRID[1], SHAPE_AXIS[0], SHAPE_AXIS[1])
+    else:
+        ftab = (np.zeros((2, 2, 2, 2, 4), np.float32), 1, 1, -1.0, 1.0)
     return (K.kernel_table(cm.table), float(cm.y0), float(cm.dy), float(cm.shear_modulus), float(cm.mu),
-            int(cm.law), float(cm.half_gauge))
+            int(cm.law), float(cm.half_gauge), ftab)
 
 
 def bridge_tuple(bridge, line):

@@ -17,7 +17,8 @@ contact frame (as ``wvb.contact.creepages``; Garg & Dukkipati 1984, Wickens 2003
 the signed contact angle γ = +δ_L, −δ_R:
 ξx = 1 − r/r0 − yc ψ̇/V, ξy = [(ẏ_rel + r φ̇_rel − V ψ_rel) cos γ + (ż_rel + yc φ̇_rel) sin γ]/V,
 spin = (ψ̇ cos γ − Ω sin γ)/V.
-Creep laws: 0 Kalker linear, 1 Shen–Hedrick–Elkins saturation of the linear forces, 2 FASTSIM.
+Creep laws: 0 Kalker linear, 1 Shen–Hedrick–Elkins saturation of the linear forces, 2 FASTSIM, 3 tabulated
+FASTSIM (wvb.contact.fastsim_table).
 """
 
 from __future__ import annotations
@@ -26,6 +27,7 @@ import numpy as np
 from numba import njit
 
 from wvb.contact.creep import FASTSIM_NX, FASTSIM_NY, fastsim_batch_grid
+from wvb.contact.fastsim_table import fastsim_table_batch
 from wvb.vehicle.model import BUMP, LINEAR, MAXWELL, TABLE
 
 TABLE_COLUMNS = ("r_L", "r_R", "delta_L", "delta_R", "yc_L", "yc_R", "K_L", "K_R", "a_L", "b_L", "a_R", "b_R",
@@ -42,7 +44,8 @@ N_WOUT = len(WHEEL_OUT)
 
 @njit(cache=True, fastmath=True)
 def car_linear_forces(X, Vel, Q, lin_car, TK, TC):
-    """Q −= K X + C Ẋ over each car's own state range with its type's dense blocks (``model.linear_matrices``)."""
+    """Q −= K X + C Ẋ over each car's own state range with its type's dense blocks (``model.linear_matrices``).
+    Full rows: skipping each row's zero ends was slower (the loop no longer vectorizes as well)."""
     for ci in range(lin_car.shape[0]):
         f0, m, ty = lin_car[ci, 0], lin_car[ci, 1], lin_car[ci, 2]
         Kt = TK[ty]
@@ -171,6 +174,16 @@ N_CW = 14
 
 
 @njit(cache=True)
+def sin_cos_small(x):
+    """(sin x, cos x); Taylor series for |x| < 0.05 rad (track and bridge roll; truncation < 1e-13), else libm."""
+    if abs(x) < 0.05:
+        x2 = x * x
+        return (x * (1.0 - x2 / 6.0 * (1.0 - x2 / 20.0 * (1.0 - x2 / 42.0))),
+                1.0 - x2 / 2.0 * (1.0 - x2 / 12.0 * (1.0 - x2 / 30.0 * (1.0 - x2 / 56.0))))
+    return np.sin(x), np.cos(x)
+
+
+@njit(cache=True)
 def wheel_contacts(y, z, phi, psi, yd, zd, phid, psid, rail, speed, r0, ctab, y0, dy, row, k0, cw):
     """Normal forces, Hertz semi-axes and creepages of the two wheels of one wheelset into columns
     k0 (left) and k0 + 1 (right) of cw (N_CW, n). Returns False if y_rel left the contact table.
@@ -187,8 +200,8 @@ def wheel_contacts(y, z, phi, psi, yd, zd, phid, psid, rail, speed, r0, ctab, y0
     zd_rel = zd - rail[5]
     phid_rel = phid - rail[6]
     ok = lookup(ctab, y0, dy, y_rel, row)
-    st = np.sin(rail[2])
-    ct = np.cos(rail[2])
+    st, ct = sin_cos_small(rail[2])
+    inv_v = 1.0 / speed
     for s in range(2):
         k = k0 + s
         r = row[0 + s]
@@ -209,9 +222,9 @@ def wheel_contacts(y, z, phi, psi, yd, zd, phid, psid, rail, speed, r0, ctab, y0
         cw[CW_N, k] = N
         cw[CW_A, k] = row[8 + 2 * s] * n13
         cw[CW_B, k] = row[9 + 2 * s] * n13
-        cw[CW_CX, k] = 1.0 - r / r0 - yc * psid / speed
-        cw[CW_CY, k] = ((yd_rel + r * phid_rel - speed * psi_rel) * cs + sg * (zd_rel + yc * phid_rel) * sn) / speed
-        cw[CW_SP, k] = (psid * cs - sg * speed / r0 * sn) / speed
+        cw[CW_CX, k] = 1.0 - r / r0 - yc * psid * inv_v
+        cw[CW_CY, k] = ((yd_rel + r * phid_rel - speed * psi_rel) * cs + sg * (zd_rel + yc * phid_rel) * sn) * inv_v
+        cw[CW_SP, k] = psid * cs * inv_v - sg * sn / r0
         cw[CW_C11, k] = row[12 + 4 * s]
         cw[CW_C22, k] = row[13 + 4 * s]
         cw[CW_C23, k] = row[14 + 4 * s]
@@ -224,13 +237,18 @@ def wheel_contacts(y, z, phi, psi, yd, zd, phid, psid, rail, speed, r0, ctab, y0
 
 
 @njit(cache=True)
-def creep_all(cw, G, mu, law, mu_arr, creep, work):
+def creep_all(cw, G, mu, law, mu_arr, creep, work, ftab):
     """Creep forces (Fx, Fy, Mz) of all wheels into creep (n, 3): law 0 Kalker linear, 1 Shen–Hedrick–Elkins,
-    2 FASTSIM (Kalker 1982, 10 × 10 grid, wvb.contact.creep)."""
+    2 FASTSIM (Kalker 1982, 10 × 10 grid, wvb.contact.creep), 3 tabulated FASTSIM with ftab = (table, nx, ny,
+    g_lo, g_hi) from wvb.contact.fastsim_table (otherwise a placeholder of the same types)."""
     n = cw.shape[1]
     if law == 2:
         fastsim_batch_grid(cw[CW_A], cw[CW_B], cw[CW_N], cw[CW_CX], cw[CW_CY], cw[CW_SP], mu_arr, G, cw[CW_C11],
                            cw[CW_C22], cw[CW_C23], FASTSIM_NX, FASTSIM_NY, creep, work)
+        return
+    if law == 3:
+        fastsim_table_batch(ftab[0], ftab[1], ftab[2], ftab[3], ftab[4], cw[CW_A], cw[CW_B], cw[CW_N], cw[CW_CX],
+                            cw[CW_CY], cw[CW_SP], mu_arr, G, cw[CW_C11], cw[CW_C22], cw[CW_C23], creep)
         return
     for k in range(n):
         if cw[CW_N, k] > 0.0:

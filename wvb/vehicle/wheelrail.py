@@ -71,7 +71,7 @@ def kernel_table_from_geometry(geo, youngs_modulus: float, poisson: float) -> np
     return t
 
 
-CREEP_LAW_CODES = {"kalker-linear": 0, "shen-hedrick-elkins": 1, "fastsim": 2}
+CREEP_LAW_CODES = {"kalker-linear": 0, "shen-hedrick-elkins": 1, "fastsim": 2, "fastsim-table": 3}
 
 
 def contact_model(spec, r0: float) -> ContactModel:

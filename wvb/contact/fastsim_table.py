@@ -1,0 +1,145 @@
+"""Tabulated FASTSIM: Kalker's FASTSIM (:mod:`wvb.contact.creep`) evaluated once on a grid of its
+normalized inputs and interpolated in the time loop — the approach of Kalker's USETAB (Kalker 1996, *Book
+of tables for the Hertzian creep-force law*), here applied to FASTSIM instead of CONTACT.
+
+Why it is exact up to interpolation: on the unit disc (x' = x/a, y' = y/b) and in the traction unit
+T = μ p0, FASTSIM's tractions depend only on the strip slopes ux = aξ/(L1 T), uy = aη/(L2 T),
+usx = abφ/(L3 T), usy = a²φ/(L3 T) (:func:`wvb.contact.creep.fastsim_normalized`), and usx = usy/ρ with
+ρ = a/b. Hence Fx = μN fx, Fy = μN fy, Mz = μN (a ma − b mb) with four functions of (ux, uy, usy, ρ).
+
+Table axes, uniform grids on bounded maps of the unbounded inputs u = (ux, uy, v = usy), so that full
+sliding is on the table (in full sliding FASTSIM depends only on the direction of u):
+- s = R/(R + 1) ∈ [0, 1] with the magnitude R = |ux| + |uy| + |v| (s = 1 evaluated at R = 1e8);
+- the direction u/R as its octahedral map (ox, oy) ∈ [−1, 1]² (upper half v ≥ 0: (ux, uy)/R; lower half
+  folded over the diagonals: ((1 − |uy|/R) sign ux, (1 − |ux|/R) sign uy)) — continuous, one division;
+- g = (ρ − 1)/(ρ + 1) for ρ = a/b in [0.1, 10] (clamped outside).
+The nodes store (fx, fy, ma, mb)/s (at s = 0 its limit, evaluated at R = 1e-9), contiguously per node;
+quadrilinear interpolation of these and a product with s makes the small-creepage limit exactly FASTSIM's
+linear one (interpolating f itself would give the secant of the creep curve over the first s-interval). The interpolation error
+against direct FASTSIM on the same grid is measured in ``tests/contact/test_fastsim_table.py`` and
+``benchmarks/contact_speed.py``.
+"""
+
+from __future__ import annotations
+
+import math
+from functools import lru_cache
+
+import numpy as np
+from numba import njit
+
+from wvb.contact.creep import fastsim_normalized, fastsim_pressure_sum
+
+__all__ = ["fastsim_table", "fastsim_table_batch", "TABLE_SHAPE", "TABLE_GRID", "RHO_RANGE", "SHAPE_AXIS"]
+
+#: Nodes along s, ox, oy and g (float32 values: 18.6 MB).
+TABLE_SHAPE = (33, 41, 41, 21)
+#: FASTSIM grid the table is made from: finer than the direct default (10 × 10), since it is made once.
+TABLE_GRID = (20, 20)
+#: Range of a/b the table covers [-]; outside, the nearest edge is used.
+RHO_RANGE = (0.1, 10.0)
+_BIG = 1.0e8  # magnitude standing in for infinity at s = 1
+
+
+def _octahedral_direction(ox: np.ndarray, oy: np.ndarray):
+    """The direction (dx, dy, dz), |dx| + |dy| + |dz| = 1, whose octahedral map is (ox, oy)."""
+    dz = 1.0 - np.abs(ox) - np.abs(oy)
+    lower = dz < 0
+    dx = np.where(lower, (1.0 - np.abs(oy)) * np.sign(ox), ox)
+    dy = np.where(lower, (1.0 - np.abs(ox)) * np.sign(oy), oy)
+    return dx, dy, dz
+
+
+@lru_cache(maxsize=2)
+def fastsim_table(nx: int = TABLE_GRID[0], ny: int = TABLE_GRID[1], shape: tuple = TABLE_SHAPE) -> np.ndarray:
+    """The table (ns, nox, noy, ng, 4) of (fx, fy, ma, mb) [-] of FASTSIM on the nx × ny grid (see module
+    docstring), float32, built in about a second and kept per process."""
+    ns, nox, noy, ng = shape
+    s = np.linspace(0.0, 1.0, ns)
+    g = np.linspace(*_rho_map(np.array(RHO_RANGE)), ng)
+    Ss, Ox, Oy, Gg = np.meshgrid(s, np.linspace(-1.0, 1.0, nox), np.linspace(-1.0, 1.0, noy), g, indexing="ij")
+    Ss[0] = 1e-9 / (1.0 + 1e-9)  # the s → 0 limit of f/s
+    with np.errstate(divide="ignore"):
+        R = np.minimum(Ss / (1.0 - Ss), _BIG)
+    dx, dy, dz = _octahedral_direction(Ox, Oy)
+    ux, uy, usy = R * dx, R * dy, R * dz
+    rho = (1.0 + Gg) / (1.0 - Gg)
+    usx = usy / rho
+    flat = [np.ascontiguousarray(x.ravel()) for x in (ux, uy, usx, usy)]
+    work = np.empty((10, flat[0].size))
+    fastsim_normalized(*flat, int(nx), int(ny), work)
+    tab = np.stack([work[5 + k].reshape(shape) / Ss for k in range(4)], axis=-1)
+    return np.ascontiguousarray(tab, dtype=np.float32)
+
+
+def _rho_map(rho):
+    return (rho - 1.0) / (rho + 1.0)
+
+
+#: The shape axis' range (g at RHO_RANGE), the g_lo, g_hi of :func:`fastsim_table_batch`.
+SHAPE_AXIS = tuple(float(_rho_map(r)) for r in RHO_RANGE)
+
+
+@njit(cache=True)
+def _axis(u, lo, hi, n):
+    """Cell index and weight of u on n uniform nodes from lo to hi (clamped)."""
+    p = (u - lo) / (hi - lo) * (n - 1)
+    if p <= 0.0:
+        return 0, 0.0
+    if p >= n - 1:
+        return n - 2, 1.0
+    k = int(p)
+    return k, p - k
+
+
+@njit(cache=True)
+def fastsim_table_batch(tab, nx, ny, g_lo, g_hi, a, b, N, cx, cy, spin, mu, G, C11, C22, C23, out):
+    """(Fx, Fy, Mz) [N, N, N m] of many contacts from the FASTSIM table (numba); arguments as
+    :func:`wvb.contact.creep.fastsim_batch_grid` (out (n, 3)), with tab from :func:`fastsim_table` for the
+    nx × ny grid and g_lo, g_hi its shape-axis range ((ρ − 1)/(ρ + 1) at RHO_RANGE)."""
+    ns, nox, noy, ng = tab.shape[0], tab.shape[1], tab.shape[2], tab.shape[3]
+    S = fastsim_pressure_sum(nx, ny)
+    for w in range(a.shape[0]):
+        if not N[w] > 0.0:
+            out[w, 0] = 0.0
+            out[w, 1] = 0.0
+            out[w, 2] = 0.0
+            continue
+        T = mu[w] * N[w] / (a[w] * b[w] * S)
+        ux = 3.0 * C11[w] * G * cx[w] / (8.0 * T)
+        uy = 3.0 * C22[w] * G * cy[w] / (8.0 * T)
+        v = 4.0 * C23[w] * G * spin[w] * math.sqrt(a[w] * b[w]) / (math.pi * T)  # usy = a² φ/(L3 T)
+        R = abs(ux) + abs(uy) + abs(v)
+        if R > 0.0:
+            ox = ux / R
+            oy = uy / R
+            if v < 0.0:
+                ox, oy = (1.0 - abs(oy)) * math.copysign(1.0, ox), (1.0 - abs(ox)) * math.copysign(1.0, oy)
+        else:
+            ox = oy = 0.0
+        sR = R / (R + 1.0)
+        i0, ws = _axis(sR, 0.0, 1.0, ns)
+        i1, wd = _axis(ox, -1.0, 1.0, nox)
+        i2, wt = _axis(oy, -1.0, 1.0, noy)
+        i3, wg = _axis((a[w] - b[w]) / (a[w] + b[w]), g_lo, g_hi, ng)
+        f0 = 0.0
+        f1 = 0.0
+        f2 = 0.0
+        f3 = 0.0
+        for c0 in range(2):
+            w0 = ws if c0 else 1.0 - ws
+            for c1 in range(2):
+                w01 = w0 * (wd if c1 else 1.0 - wd)
+                for c2 in range(2):
+                    w012 = w01 * (wt if c2 else 1.0 - wt)
+                    for c3 in range(2):
+                        ww = w012 * (wg if c3 else 1.0 - wg)
+                        node = tab[i0 + c0, i1 + c1, i2 + c2, i3 + c3]
+                        f0 += ww * node[0]
+                        f1 += ww * node[1]
+                        f2 += ww * node[2]
+                        f3 += ww * node[3]
+        sc = mu[w] * N[w] * sR
+        out[w, 0] = f0 * sc
+        out[w, 1] = f1 * sc
+        out[w, 2] = (a[w] * f2 - b[w] * f3) * sc
