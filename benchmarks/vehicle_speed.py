@@ -35,9 +35,9 @@ def measure(law: str, duration: float, dt: float, repeats: int):
 
 def main():
     p = argparse.ArgumentParser(description=__doc__)
-    p.add_argument("--duration", type=float, default=2.0, help="simulated time per run [s]")
+    p.add_argument("--duration", type=float, default=1.0, help="simulated time per run [s]")
     p.add_argument("--dt", type=float, default=1e-4)
-    p.add_argument("--repeats", type=int, default=3)
+    p.add_argument("--repeats", type=int, default=5)
     p.add_argument("--law", action="append", choices=LAWS, help="creep law (repeatable; default fastsim, fastsim-table)")
     a = p.parse_args()
     laws = a.law or ["fastsim", "fastsim-table"]

@@ -23,7 +23,6 @@ from numba import njit
 
 from wvb.bridge.modal import rail_shape_slope
 from wvb.solver.kernels import zhai_update
-from wvb.track.irregularity import irregularity_at
 from wvb.vehicle import kernel as K
 from wvb.vehicle.model import TrainArrays
 
@@ -73,25 +72,44 @@ class Irregularity:
 @njit(cache=True)
 def track_state(x, t, speed, irr_x0, irr_dx, irr, t_fade, b, out, tmp):
     """Track centre line at x from the rail irregularities: lateral, vertical, roll (cross-level / 2b), yaw
-    and their rates (out (8,)) [m, rad, m/s, rad/s]; tmp (8,) scratch.
+    and their rates (out (8,)) [m, rad, m/s, rad/s]; tmp (8,) scratch (unused, kept for the signature).
 
+    irr (n, 4): rows z_left, z_right, y_left, y_right [m] at x0 + i dx, interleaved so that one lookup reads
+    one or two cache lines (linear interpolation as ``wvb.track.irregularity.irregularity_at``, zero outside).
     The irregularities grow from zero over the first ``t_fade`` seconds (smoothstep), so that the train
     starts from its static equilibrium on smooth rails without a jolt; the approach track gives the
     transient room to decay before the bridge.
     """
-    irregularity_at(irr_x0, irr_dx, irr, x, tmp)
+    n = irr.shape[0]
+    u = (x - irr_x0) / irr_dx
+    if u < 0.0 or u > n - 1:
+        for k in range(8):
+            out[k] = 0.0
+        return
+    i = min(int(u), n - 2)
+    w = u - i
+    zl = irr[i, 0] + w * (irr[i + 1, 0] - irr[i, 0])
+    zr = irr[i, 1] + w * (irr[i + 1, 1] - irr[i, 1])
+    yl = irr[i, 2] + w * (irr[i + 1, 2] - irr[i, 2])
+    yr = irr[i, 3] + w * (irr[i + 1, 3] - irr[i, 3])
+    inv_dx = 1.0 / irr_dx  # slopes d/dx; × speed = rates
+    dzl = (irr[i + 1, 0] - irr[i, 0]) * inv_dx
+    dzr = (irr[i + 1, 1] - irr[i, 1]) * inv_dx
+    dyl = (irr[i + 1, 2] - irr[i, 2]) * inv_dx
+    dyr = (irr[i + 1, 3] - irr[i, 3]) * inv_dx
     f, df = 1.0, 0.0
     if t_fade > 0.0 and t < t_fade:
-        u = t / t_fade
-        f = u * u * (3.0 - 2.0 * u)
-        df = 6.0 * u * (1.0 - u) / t_fade
-    out[0] = f * 0.5 * (tmp[2] + tmp[3])
-    out[1] = f * 0.5 * (tmp[0] + tmp[1])
-    out[2] = f * (tmp[0] - tmp[1]) / (2.0 * b)
-    out[3] = f * 0.5 * (tmp[6] + tmp[7])
-    out[4] = speed * out[3] + df * 0.5 * (tmp[2] + tmp[3])
-    out[5] = f * speed * 0.5 * (tmp[4] + tmp[5]) + df * 0.5 * (tmp[0] + tmp[1])
-    out[6] = f * speed * (tmp[4] - tmp[5]) / (2.0 * b) + df * (tmp[0] - tmp[1]) / (2.0 * b)
+        q = t / t_fade
+        f = q * q * (3.0 - 2.0 * q)
+        df = 6.0 * q * (1.0 - q) / t_fade
+    h2b = 0.5 / b
+    out[0] = f * 0.5 * (yl + yr)
+    out[1] = f * 0.5 * (zl + zr)
+    out[2] = f * (zl - zr) * h2b
+    out[3] = f * 0.5 * (dyl + dyr)
+    out[4] = speed * out[3] + df * 0.5 * (yl + yr)
+    out[5] = f * speed * 0.5 * (dzl + dzr) + df * 0.5 * (zl + zr)
+    out[6] = (f * speed * (dzl - dzr) + df * (zl - zr)) * h2b
     out[7] = 0.0
 
 
@@ -195,10 +213,14 @@ def vehicle_accelerations(t, X, V, S, A, Sdot, tr, ct, irr_t, ext, speed, x_fron
 @njit(cache=True)
 def finite(x):
     """All entries of x finite (without a temporary array)."""
-    acc = 0.0
-    for i in range(x.shape[0]):
-        acc += x[i] * 0.0  # inf·0 and NaN·0 are NaN
-    return acc == 0.0
+    a0 = a1 = 0.0  # two accumulators: half the serial add latency
+    n = x.shape[0]
+    for i in range(0, n - 1, 2):
+        a0 += x[i] * 0.0  # inf·0 and NaN·0 are NaN
+        a1 += x[i + 1] * 0.0
+    if n % 2:
+        a0 += x[n - 1] * 0.0
+    return a0 + a1 == 0.0
 
 
 @njit(cache=True)
@@ -395,7 +417,7 @@ class VehicleSystem:
     def args(self):
         irr = self.irregularity
         return (train_tuple(self.train), contact_tuple(self.contact),
-                (float(irr.x0), float(irr.dx), np.ascontiguousarray(irr.table, float), float(irr.fade)),
+                (float(irr.x0), float(irr.dx), np.ascontiguousarray(np.asarray(irr.table, float).T), float(irr.fade)),
                 (np.ascontiguousarray(self.external, float).reshape(-1, 3), float(self.history[0]),
                  np.asarray(self.history[1], np.int64), np.ascontiguousarray(self.history[2], float)),
                 float(self.speed), float(self.x_front0),
