@@ -42,12 +42,13 @@ class LineShapes:
 
     def kernel_tuple(self) -> tuple:
         """(elem_x0, elem_len, elem_a, elem_b, shapes, e_y, e_z, joint_left, joint_right, half transition)
-        for the compiled kernels: joints (nj, 2) are the element pairs that meet at a span joint."""
+        for the compiled kernels: joints (nj, 2) are the element pairs that meet at a span joint; shapes as
+        (nodes, 5, n_modes), the modes contiguous so that the kernels' loops over modes vectorize."""
         j = np.asarray(self.joints, np.int64).reshape(-1, 2)
+        shapes = np.ascontiguousarray(np.transpose(self.shapes, (0, 2, 1)), dtype=float)
         return (np.asarray(self.elem_x0, float), np.asarray(self.elem_len, float), self.elem_a.astype(np.int64),
-                self.elem_b.astype(np.int64), np.ascontiguousarray(self.shapes, dtype=float), float(self.ey),
-                float(self.ez), np.ascontiguousarray(j[:, 0]), np.ascontiguousarray(j[:, 1]),
-                0.5 * float(self.transition))
+                self.elem_b.astype(np.int64), shapes, float(self.ey), float(self.ez), np.ascontiguousarray(j[:, 0]),
+                np.ascontiguousarray(j[:, 1]), 0.5 * float(self.transition))
 
     @property
     def x_range(self) -> tuple[float, float]:
@@ -86,7 +87,7 @@ def hermite(xi: float, L: float) -> tuple[float, float, float, float]:
     return (1 - 3 * xi**2 + 2 * xi**3, L * (xi - 2 * xi**2 + xi**3), 3 * xi**2 - 2 * xi**3, L * (xi**3 - xi**2))
 
 
-@njit(cache=True)
+@njit(cache=True, inline="always")  # inlined: a call per wheel would cost more than the work
 def _element_shape(x, e, line, out, dout, w_out, w_d):
     """Add w_out·(shapes at x within element e, ξ clamped to [0, 1]) to out and w_out·slopes + w_d·shapes to
     dout — the building block of :func:`rail_shape_slope`."""
@@ -94,24 +95,28 @@ def _element_shape(x, e, line, out, dout, w_out, w_d):
     L = elem_len[e]
     xi = min(max((x - elem_x0[e]) / L, 0.0), 1.0)
     inside = 1.0 if 0.0 < (x - elem_x0[e]) / L < 1.0 else 0.0  # a clamped end has no slope
-    n1 = 1.0 - 3.0 * xi * xi + 2.0 * xi ** 3
-    n2 = L * (xi - 2.0 * xi * xi + xi ** 3)
-    n3 = 3.0 * xi * xi - 2.0 * xi ** 3
-    n4 = L * (xi ** 3 - xi * xi)
-    d1 = inside * (-6.0 * xi + 6.0 * xi * xi) / L
-    d2 = inside * (1.0 - 4.0 * xi + 3.0 * xi * xi)
-    d3 = inside * (6.0 * xi - 6.0 * xi * xi) / L
-    d4 = inside * (3.0 * xi * xi - 2.0 * xi)
+    x2 = xi * xi
+    x3 = x2 * xi
+    n1 = 1.0 - 3.0 * x2 + 2.0 * x3
+    n2 = L * (xi - 2.0 * x2 + x3)
+    n3 = 3.0 * x2 - 2.0 * x3
+    n4 = L * (x3 - x2)
+    d1 = inside * (-6.0 * xi + 6.0 * x2) / L
+    d2 = inside * (1.0 - 4.0 * xi + 3.0 * x2)
+    d3 = inside * (6.0 * xi - 6.0 * x2) / L
+    d4 = inside * (3.0 * x2 - 2.0 * xi)
     a = elem_a[e]
     b = elem_b[e]
-    for j in range(shapes.shape[1]):
-        v = n1 * shapes[a, j, 0] + n2 * shapes[a, j, 1] + n3 * shapes[b, j, 0] + n4 * shapes[b, j, 1]
-        w = n1 * shapes[a, j, 2] + n2 * shapes[a, j, 3] + n3 * shapes[b, j, 2] + n4 * shapes[b, j, 3]
-        th = (1.0 - xi) * shapes[a, j, 4] + xi * shapes[b, j, 4]
-        dv = d1 * shapes[a, j, 0] + d2 * shapes[a, j, 1] + d3 * shapes[b, j, 0] + d4 * shapes[b, j, 1]
-        dw = d1 * shapes[a, j, 2] + d2 * shapes[a, j, 3] + d3 * shapes[b, j, 2] + d4 * shapes[b, j, 3]
-        dth = inside * (shapes[b, j, 4] - shapes[a, j, 4]) / L
-        sv, sw = v - ez * th, w + ey * th
+    inv_L = inside / L
+    for j in range(shapes.shape[2]):  # modes contiguous in shapes (nodes, 5, n_modes); no views (refcounts)
+        v = n1 * shapes[a, 0, j] + n2 * shapes[a, 1, j] + n3 * shapes[b, 0, j] + n4 * shapes[b, 1, j]
+        w = n1 * shapes[a, 2, j] + n2 * shapes[a, 3, j] + n3 * shapes[b, 2, j] + n4 * shapes[b, 3, j]
+        th = (1.0 - xi) * shapes[a, 4, j] + xi * shapes[b, 4, j]
+        dv = d1 * shapes[a, 0, j] + d2 * shapes[a, 1, j] + d3 * shapes[b, 0, j] + d4 * shapes[b, 1, j]
+        dw = d1 * shapes[a, 2, j] + d2 * shapes[a, 3, j] + d3 * shapes[b, 2, j] + d4 * shapes[b, 3, j]
+        dth = (shapes[b, 4, j] - shapes[a, 4, j]) * inv_L
+        sv = v - ez * th
+        sw = w + ey * th
         out[0, j] += w_out * sv
         out[1, j] += w_out * sw
         out[2, j] += w_out * th
@@ -120,7 +125,7 @@ def _element_shape(x, e, line, out, dout, w_out, w_d):
         dout[2, j] += w_out * dth + w_d * th
 
 
-@njit(cache=True)
+@njit(cache=True, inline="always")  # inlined: a call per wheel would cost more than the work
 def rail_shape_slope(x, line, out, dout):
     """Fill out (3, n_modes) with the rail (lateral, vertical, roll) shapes at x [m, m, rad per unit modal
     coordinate] and dout with their x-derivatives [1/m]; return False off the girder (rigid track).
@@ -139,10 +144,11 @@ def rail_shape_slope(x, line, out, dout):
     for i in range(out.shape[1]):
         out[0, i] = out[1, i] = out[2, i] = 0.0
         dout[0, i] = dout[1, i] = dout[2, i] = 0.0
-    for xa, e_end, sign in ((x_first, 0, 1.0), (x_last, ne - 1, -1.0)):
+    for end in range(2):
+        xa, e_end, sign = (x_first, 0, 1.0) if end == 0 else (x_last, ne - 1, -1.0)
         if half > 0.0 and abs(x - xa) < half:
             xi = (sign * (x - xa) + half) / (2.0 * half)
-            s = 3.0 * xi * xi - 2.0 * xi ** 3
+            s = xi * xi * (3.0 - 2.0 * xi)
             ds = sign * (6.0 * xi - 6.0 * xi * xi) / (2.0 * half)
             _element_shape(x, e_end, line, out, dout, s, ds)
             return True
@@ -150,15 +156,19 @@ def rail_shape_slope(x, line, out, dout):
         xj = elem_x0[joint_r[k]]
         if half > 0.0 and abs(x - xj) < half:
             xi = (x - xj + half) / (2.0 * half)
-            s = 3.0 * xi * xi - 2.0 * xi ** 3
+            s = xi * xi * (3.0 - 2.0 * xi)
             ds = (6.0 * xi - 6.0 * xi * xi) / (2.0 * half)
             _element_shape(x, joint_l[k], line, out, dout, 1.0 - s, -ds)
             _element_shape(x, joint_r[k], line, out, dout, s, ds)
             return True
-    e = np.searchsorted(elem_x0, x, side="right") - 1
-    if e < 0:
-        e = 0
-    _element_shape(x, e, line, out, dout, 1.0, 0.0)
+    lo, hi = 0, ne  # bisection for the last element starting at or before x (as searchsorted, no temporaries)
+    while hi - lo > 1:
+        mid = (lo + hi) // 2
+        if elem_x0[mid] <= x:
+            lo = mid
+        else:
+            hi = mid
+    _element_shape(x, lo, line, out, dout, 1.0, 0.0)
     return True
 
 

@@ -80,7 +80,7 @@ def _rho_map(rho):
 SHAPE_AXIS = tuple(float(_rho_map(r)) for r in RHO_RANGE)
 
 
-@njit(cache=True)
+@njit(cache=True, inline="always")
 def _axis(u, lo, hi, n):
     """Cell index and weight of u on n uniform nodes from lo to hi (clamped)."""
     p = (u - lo) / (hi - lo) * (n - 1)
@@ -105,14 +105,16 @@ def fastsim_table_batch(tab, nx, ny, g_lo, g_hi, a, b, N, cx, cy, spin, mu, G, C
             out[w, 1] = 0.0
             out[w, 2] = 0.0
             continue
-        T = mu[w] * N[w] / (a[w] * b[w] * S)
-        ux = 3.0 * C11[w] * G * cx[w] / (8.0 * T)
-        uy = 3.0 * C22[w] * G * cy[w] / (8.0 * T)
-        v = 4.0 * C23[w] * G * spin[w] * math.sqrt(a[w] * b[w]) / (math.pi * T)  # usy = a² φ/(L3 T)
+        ab = a[w] * b[w]
+        gt = G * ab * S / (mu[w] * N[w])  # G / T
+        ux = 0.375 * C11[w] * gt * cx[w]
+        uy = 0.375 * C22[w] * gt * cy[w]
+        v = (4.0 / math.pi) * C23[w] * gt * spin[w] * math.sqrt(ab)  # usy = a² φ/(L3 T)
         R = abs(ux) + abs(uy) + abs(v)
         if R > 0.0:
-            ox = ux / R
-            oy = uy / R
+            iR = 1.0 / R
+            ox = ux * iR
+            oy = uy * iR
             if v < 0.0:
                 ox, oy = (1.0 - abs(oy)) * math.copysign(1.0, ox), (1.0 - abs(ox)) * math.copysign(1.0, oy)
         else:

@@ -69,7 +69,7 @@ class Irregularity:
         return cls(float(irr.x0), float(irr.dx), irr.rail_table())
 
 
-@njit(cache=True)
+@njit(cache=True, inline="always")  # inlined: a call per wheel would cost more than the work
 def track_state(x, t, speed, irr_x0, irr_dx, irr, t_fade, b, out, tmp):
     """Track centre line at x from the rail irregularities: lateral, vertical, roll (cross-level / 2b), yaw
     and their rates (out (8,)) [m, rad, m/s, rad/s]; tmp (8,) scratch (unused, kept for the signature).

@@ -126,7 +126,7 @@ def kernel_table(table: np.ndarray) -> np.ndarray:
     return np.ascontiguousarray(np.column_stack([t, np.cbrt(t[:, 6:8]), np.sin(t[:, 2:4]), np.cos(t[:, 2:4])]))
 
 
-@njit(cache=True)
+@njit(cache=True, inline="always")  # inlined: a call per wheel would cost more than the work
 def lookup(tab, y0, dy, y, row):
     """Linear interpolation of the contact table at y_rel [m] into row (tab.shape[1],); False outside the
     table."""
@@ -173,7 +173,7 @@ CW_N, CW_A, CW_B, CW_CX, CW_CY, CW_SP, CW_C11, CW_C22, CW_C23, CW_C33, CW_SIN, C
 N_CW = 14
 
 
-@njit(cache=True)
+@njit(cache=True, inline="always")  # inlined: a call per wheel would cost more than the work
 def sin_cos_small(x):
     """(sin x, cos x); Taylor series for |x| < 0.05 rad (track and bridge roll; truncation < 1e-13), else libm."""
     if abs(x) < 0.05:
@@ -183,7 +183,7 @@ def sin_cos_small(x):
     return np.sin(x), np.cos(x)
 
 
-@njit(cache=True)
+@njit(cache=True, inline="always")  # inlined: a call per wheel would cost more than the work
 def wheel_contacts(y, z, phi, psi, yd, zd, phid, psid, rail, speed, r0, ctab, y0, dy, row, k0, cw):
     """Normal forces, Hertz semi-axes and creepages of the two wheels of one wheelset into columns
     k0 (left) and k0 + 1 (right) of cw (N_CW, n). Returns False if y_rel left the contact table.
@@ -262,7 +262,7 @@ def creep_all(cw, G, mu, law, mu_arr, creep, work, ftab):
         creep[k, 2] = mz
 
 
-@njit(cache=True)
+@njit(cache=True, inline="always")  # inlined: a call per wheel would cost more than the work
 def wheel_assemble(k0, cw, creep, Qw, wout):
     """Generalized forces Qw (4,) on (y, z, φ, ψ) of a wheelset from its wheels k0, k0 + 1; wout (2, N_WOUT).
 
