@@ -5,8 +5,10 @@ import pytest
 from wvb.verify import all_cases
 
 # Open problems, reported by `wvb verify` as FAIL and tracked in the issue notes: on the 55.6 m case-study
-# bridge (one seed), the first motor car's largest car-body accelerations do not all grow with speed.
-KNOWN_FAILING = {"case-study": "car-body acceleration maxima of the first motor car do not all grow with speed"}
+# bridge, the motor cars' largest car-body accelerations (mean over 3 seeds) do not all grow with speed
+# from 160 to 250 km/h as the paper's do: the vertical stay level, the leeward lateral fall (turbulence
+# sampled by a faster train excites the 0.6 Hz sway less).
+KNOWN_FAILING = {"case-study": "car-body acceleration maxima of the motor cars do not all grow with speed"}
 
 
 @pytest.mark.parametrize("name", sorted(all_cases()))

@@ -1,9 +1,9 @@
 """The paper's case study (§5): figures like its Figs. 8–13 and the checks of trends and magnitudes.
 
 Inputs are the sweep's result files (one per speed and track). "Advancing distance" is the position of
-the first motor car's centre along the bridge [m]; the monitors are the first span's mid-span points.
-Vehicle maxima are those of the first motor car while it is on the bridge (as the paper's Figs. 8–11);
-deck maxima cover the whole run.
+a car's centre along the bridge [m]; the monitors are the first span's mid-span points. Fig. 8 shows the
+first motor car; the vehicle maxima (Figs. 9–11) are those of all motor cars, each while it is on the
+bridge (the paper: "the maximum responses of the motor cars"); deck maxima cover the whole run.
 """
 
 from __future__ import annotations
@@ -40,23 +40,32 @@ def advancing_distance(ds, car: int) -> np.ndarray:
     return centre + V * ds.time.values
 
 
+def motor_cars(ds) -> list[int]:
+    """Indices of the motor cars (all cars if there is none)."""
+    kinds = list(ds.car_kind.values)
+    return [i for i, k in enumerate(kinds) if k == "motor"] or list(range(len(kinds)))
+
+
 def maxima(ds) -> dict:
-    """Peak responses of one run (SI, forces in kN, deck displacement in mm)."""
-    c = first_motor_car(ds)
+    """Peak responses of one run (SI, forces in kN, deck displacement in mm): vehicle peaks over the motor
+    cars, each while on the bridge (the whole run for a car that never is)."""
     mon = "span1_mid_windward" if ds.attrs.get("track") == "windward" else "span1_mid"
     mons = list(ds.monitor.values) if "monitor" in ds else []
     mon = mon if mon in mons else (mons[0] if mons else None)
-    x = advancing_distance(ds, c)
     length = float(ds.attrs.get("bridge_length_m", np.inf))
-    on = (x >= 0.0) & (x <= length)
-    if not np.any(on):
-        on = np.ones_like(x, bool)
-    car = ds.isel(car=c, time=np.flatnonzero(on))
-    P = car.wheel_force_z.values
-    out = {"carbody_acc_z_max": float(np.abs(car.carbody_acc_z).max()),
-           "carbody_acc_y_max": float(np.abs(car.carbody_acc_y).max()),
-           "wheelset_force_y_max_kN": 1e-3 * float(np.abs(car.wheelset_force_y).max()),
-           "derailment_max": float(np.nanmax(np.abs(np.where(P > 0, car.derailment_coefficient.values, np.nan))))}
+    out = dict.fromkeys(("carbody_acc_z_max", "carbody_acc_y_max", "wheelset_force_y_max_kN", "derailment_max"), 0.0)
+    for c in motor_cars(ds):
+        x = advancing_distance(ds, c)
+        on = (x >= 0.0) & (x <= length)
+        if not np.any(on):
+            on = np.ones_like(x, bool)
+        car = ds.isel(car=c, time=np.flatnonzero(on))
+        P = car.wheel_force_z.values
+        peaks = {"carbody_acc_z_max": float(np.abs(car.carbody_acc_z).max()),
+                 "carbody_acc_y_max": float(np.abs(car.carbody_acc_y).max()),
+                 "wheelset_force_y_max_kN": 1e-3 * float(np.abs(car.wheelset_force_y).max()),
+                 "derailment_max": float(np.nanmax(np.abs(np.where(P > 0, car.derailment_coefficient.values, np.nan))))}
+        out = {k: max(out[k], v) for k, v in peaks.items()}
     if mon is not None:
         out["deck_disp_z_max_mm"] = 1e3 * float(np.abs(ds.bridge_disp_z.sel(monitor=mon)).max())
         out["deck_acc_z_max"] = float(np.abs(ds.bridge_acc_z.sel(monitor=mon)).max())

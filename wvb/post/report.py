@@ -18,7 +18,7 @@ def case_study_report(outdir: str | Path, files: list[str]) -> str:
     figs = casestudy.figures(results, outdir)
     tab = casestudy.table(results)
     keys = list(next(iter(tab.values())).keys())
-    lines = ["maxima per run (first motor car; first span mid-span):",
+    lines = ["maxima per run (motor cars while on the bridge; first span mid-span):",
              f"{'track':<10}{'km/h':>6}" + "".join(f"{k:>26}" for k in keys)]
     for (tr, v), row in sorted(tab.items()):
         lines.append(f"{tr:<10}{v:>6}" + "".join(f"{row[k]:>26.4g}" for k in keys))

@@ -68,8 +68,27 @@ def car_wind_loads(field, setup, line: str, x0: float, speed: float, t, car_leng
     coefficients on a track at y < 0 (the wind blows along +y) and "vehicle leeward" otherwise; reference
     dimensions, marker and moment heights from ``[wind.vehicle]`` (length: ``car_length`` [m] unless set
     there); static and buffeting loads as the table asks, or the relative-wind form with yaw-dependent
-    coefficients (speed along +x).
+    coefficients (speed along +x). With ``averaging_points`` n > 1 the loads are the mean of those from the
+    wind at n points spread evenly over the car length (centres of n equal segments), still applied at the
+    marker.
     """
+    w_spec = setup.spec
+    v = w_spec.vehicle
+    length = v.length if v.length is not None else car_length
+    if length is None:
+        raise ValueError("car length: give car_length or wind.vehicle.length (m)")
+    n = int(v.averaging_points)
+    if n == 1:
+        return _point_loads(field, setup, line, x0, speed, t, length)
+    # loads averaged over n points spread evenly along the car: the wind's loss of coherence over the car
+    # length (a spatial admittance), which a single point ignores
+    offsets = ((np.arange(n) + 0.5) / n - 0.5) * length
+    loads = [_point_loads(field, setup, line, x0 + d, speed, t, length) for d in offsets]
+    return tuple(np.mean([ld[k] for ld in loads], axis=0) for k in range(3))
+
+
+def _point_loads(field, setup, line: str, x0: float, speed: float, t, length: float):
+    """Loads of the whole car (reference length ``length``) from the wind at one point x0 + speed·t."""
     from wvb.wind.loads import relative_wind_vehicle_loads, vehicle_loads
 
     w_spec = setup.spec
@@ -77,9 +96,6 @@ def car_wind_loads(field, setup, line: str, x0: float, speed: float, t, car_leng
     u, w, U = car_wind_history(field, line, x0, speed, t)
     y = float(field.points[field.line == line][0, 1])
     coef = getattr(w_spec.coefficients, "vehicle_windward" if y < 0 else "vehicle_leeward").to_coefficients()
-    length = v.length if v.length is not None else car_length
-    if length is None:
-        raise ValueError("car length: give car_length or wind.vehicle.length (m)")
     marker = v.marker_height if v.marker_height is not None else w_spec.tracks.carbody_height
     if v.relative_wind:
         return relative_wind_vehicle_loads(U, u if w_spec.turbulence else 0.0 * u, speed, v.yaw_table.to_table(),

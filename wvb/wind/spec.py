@@ -148,6 +148,8 @@ class VehicleWind(Strict):
                                                           "coefficient refers to (default: the marker)")
     relative_wind: bool = F(False, "-", description="wind and train speed combined, coefficients vs yaw")
     yaw_table: YawTableSpec | None = None
+    averaging_points: int = F(1, "-", ge=1, le=50, description="points along the car whose loads are averaged "
+                                                              "(1: one point at the marker, as the paper)")
 
     @model_validator(mode="after")
     def _check(self):
