@@ -291,12 +291,13 @@ class Train(Strict):
 
 class Analysis(Strict):
     dt: float = F(1e-3, "s", gt=0)
-    integrator: Literal["zhai", "newmark"] = "zhai"
+    integrator: Literal["zhai", "newmark"] = F("zhai", "-", description="zhai (explicit) or newmark (average "
+                                               "acceleration; multibody: the accelerations iterated every step)")
     solver: Literal["dbc", "eft"] = F("dbc", "-", description="multibody train: dbc = vehicle and bridge modes "
                                       "in one system (dummy-body coupling); eft = partitioned, bridge by "
                                       "Newmark with the wheel-rail forces iterated every step")
     eft_tolerance: float = F(1e-6, "-", gt=0, lt=0.1, description="relative change of the generalized contact "
-                             "forces that ends the EFT iteration")
+                             "forces that ends the EFT iteration (and of the accelerations, the Newmark one)")
     eft_max_iterations: int = F(50, "-", ge=1)
     duration: float | None = F(None, "s", gt=0, description="default: until the last axle leaves + tail")
     tail: float = F(1.0, "s", ge=0, description="free vibration after the last axle leaves the bridge")

@@ -54,18 +54,22 @@ def run(sc: Scenario, progress=None, bridge=None) -> xr.Dataset:
 
 
 def run_multibody(sc: Scenario, bridge, progress=None) -> xr.Dataset:
-    """Multibody cars coupled to the bridge modes in one system (DBC), Zhai's explicit method."""
+    """Multibody cars coupled to the bridge modes: one system (DBC) by Zhai's explicit method or Newmark's
+    average acceleration, or partitioned (EFT: vehicle by Zhai, bridge by Newmark)."""
     from wvb.solver.integrators import check_explicit_step
     from wvb.vehicle.train import build_vehicle_system, vehicle_coords, vehicle_dataset
 
     system = build_vehicle_system(sc, bridge)
     an = sc.analysis
-    if an.integrator != "zhai":
-        raise ScenarioError('analysis.integrator: the multibody model runs with "zhai" for now, got "newmark"')
-    try:
-        check_explicit_step(an.dt, system.stiff_rates())
-    except ValueError as exc:
-        raise ScenarioError(str(exc)) from None
+    if an.integrator == "newmark" and an.solver == "eft":
+        raise ScenarioError('analysis.integrator: with solver = "eft" the vehicle runs with "zhai" (the bridge '
+                            'with Newmark); for "newmark" on the whole system use solver = "dbc"')
+    if an.integrator == "zhai":  # Newmark's iteration reports a step too large for it as not converging
+        try:
+            check_explicit_step(an.dt, system.stiff_rates())
+        except ValueError as exc:
+            raise ScenarioError(str(exc)) from None
+    method = "dbc-newmark" if an.integrator == "newmark" else an.solver
     x_end = system.line.x_range[1] if system.line is not None else 0.0
     duration = an.duration if an.duration is not None else \
         (x_end + sc.train.approach + system.train_length) / system.speed + an.tail
@@ -74,7 +78,7 @@ def run_multibody(sc: Scenario, bridge, progress=None) -> xr.Dataset:
     hist = wind_histories(sc, bridge if system.n_modes else None, system, duration)
     if hist is not None:
         system.history = hist
-    out = system.simulate(an.dt, duration, every=an.output_every, progress=progress, method=an.solver,
+    out = system.simulate(an.dt, duration, every=an.output_every, progress=progress, method=method,
                           tol=an.eft_tolerance, max_iter=an.eft_max_iterations)
     nm = system.n_modes
     dv = vehicle_dataset(system, out)
@@ -91,7 +95,7 @@ def run_multibody(sc: Scenario, bridge, progress=None) -> xr.Dataset:
     if system.line is not None:
         ds.attrs["bridge_length_m"] = float(system.line.x_range[1])
     ds.attrs["car_lengths_m"] = np.asarray(system.train.car_length, float)
-    if an.solver == "eft" and nm:
+    if (an.solver == "eft" and nm) or method == "dbc-newmark":
         ds.attrs["eft_tolerance"] = an.eft_tolerance
         ds.attrs["eft_iterations_mean"] = out["eft_iterations_mean"]
         ds.attrs["eft_iterations_max"] = out["eft_iterations_max"]

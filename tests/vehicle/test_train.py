@@ -47,3 +47,13 @@ def test_external_history_equals_a_step():
     r2 = b.simulate(1e-4, 0.5, X0=X0, every=100)
     assert np.abs(r1["X"][-1, iy] - X0[iy]) > 1e-4  # the force moved the car body
     assert np.allclose(r1["X"], r2["X"], atol=1e-12)
+
+
+def test_newmark_with_eft_is_refused_with_the_field_named():
+    from wvb.schema import ScenarioError
+
+    sc = wvb.load_scenario("vehicle-bridge")
+    sc.analysis.solver = "eft"
+    sc.analysis.integrator = "newmark"
+    with pytest.raises(ScenarioError, match=r"analysis.integrator: .*solver = \"dbc\""):
+        wvb.run(sc)

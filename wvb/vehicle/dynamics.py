@@ -224,6 +224,49 @@ def finite(x):
 
 
 @njit(cache=True)
+def newmark_step(t, dt, X, V, S, A, Sdot, xp, vp, sp, a_it, tol, max_iter, tr, ct, irr_t, ext, speed, x_front0, br,
+                 wout, fout, work, bw, cs_):
+    """One step of Newmark's average-acceleration method (γ = ½, β = ¼) on the whole state to time t, the
+    end-of-step accelerations by fixed-point iteration (see :func:`vehicle_steps`, method 2); damper states
+    by the trapezoidal rule. On entry A, Sdot hold the rates at the step start; xp, vp, sp, a_it scratch.
+    Returns (bad wheelset + 1 or 0, iterations; −1 if not converged within max_iter)."""
+    n = X.shape[0]
+    for i in range(n):
+        xp[i] = X[i] + dt * V[i] + 0.25 * dt * dt * A[i]
+        vp[i] = V[i] + 0.5 * dt * A[i]
+        a_it[i] = A[i]
+    for i in range(S.shape[0]):
+        sp[i] = S[i] + 0.5 * dt * Sdot[i]
+    it = 0
+    bad = 0
+    while True:
+        for i in range(n):
+            X[i] = xp[i] + 0.25 * dt * dt * a_it[i]
+            V[i] = vp[i] + 0.5 * dt * a_it[i]
+        for i in range(S.shape[0]):
+            S[i] = sp[i] + 0.5 * dt * Sdot[i]  # the rates of the previous iterate (first: of the step start)
+        bad = vehicle_accelerations(t, X, V, S, A, Sdot, tr, ct, irr_t, ext, speed, x_front0, br, wout, fout, work,
+                                    bw, cs_)
+        err = 0.0
+        mag = 1.0
+        for i in range(n):
+            err = max(err, abs(A[i] - a_it[i]))
+            mag = max(mag, abs(A[i]))
+            a_it[i] = A[i]
+        it += 1
+        if err <= tol * mag:
+            break
+        if it >= max_iter or not np.isfinite(err):
+            return bad, -1
+    for i in range(n):  # the state of the converged accelerations
+        X[i] = xp[i] + 0.25 * dt * dt * A[i]
+        V[i] = vp[i] + 0.5 * dt * A[i]
+    for i in range(S.shape[0]):
+        S[i] = sp[i] + 0.5 * dt * Sdot[i]
+    return bad, it
+
+
+@njit(cache=True)
 def vehicle_steps(X, V, S, A, Aprev, t0, dt, nsteps, step0, every, rec, Xo, Vo, Ao, Wo, Fo, to,
                   tr, ct, irr_t, ext, speed, x_front0, br, psi, phi, nc, method, tol, max_iter, n_bound, stats):
     """Advance nsteps from t0; record every ``every``-th step from row ``rec``.
@@ -233,9 +276,14 @@ def vehicle_steps(X, V, S, A, Aprev, t0, dt, nsteps, step0, every, rec, Xo, Vo, 
     wheel–rail forces at the end of the step, iterated until the generalized contact forces change by
     less than ``tol`` × (their largest magnitude + 1 N) (at most ``max_iter``); stats[0] += iterations,
     stats[1] = max iterations per step.
+    method 2 — DBC with Newmark average acceleration (γ = ½, β = ¼, implicit) on the whole state and
+    the damper states by the trapezoidal rule: the end-of-step accelerations a are found by fixed-point
+    iteration a ← A(x(a), ẋ(a)), x = x_p + ¼Δt² a, ẋ = ẋ_p + ½Δt a, until max |Δa| ≤ ``tol`` × (max |a| +
+    1 m/s²) (at most ``max_iter``; stats as EFT). The iteration contracts by about ¼Δt² ω² + ½Δt c/m of the
+    stiffest and most damped DOF (the wheel–rail contact: ~1e-2 at Δt = 1e-4 s).
     Returns (t, step, rec, status, info): status 0 ok, 1 non-finite state, 2 a wheelset beyond the contact
-    table, 3 a wheel force above ``n_bound`` × its static load (info = wheelset index + 1), 4 EFT iteration
-    not converged.
+    table, 3 a wheel force above ``n_bound`` × its static load (info = wheelset index + 1), 4 EFT or Newmark
+    iteration not converged.
     """
     nw = tr[12].shape[0]
     nm = br[0].shape[0]
@@ -254,51 +302,68 @@ def vehicle_steps(X, V, S, A, Aprev, t0, dt, nsteps, step0, every, rec, Xo, Vo, 
     step = step0
     bad = vehicle_accelerations(t, X, V, S, A, Sdot, tr, ct, irr_t, ext, speed, x_front0, br, wout, fout, work, bw,
                                 cs_)
+    n = X.shape[0]
+    nmk = n if method == 2 else 0  # Newmark scratch: predictors and the iterate
+    x_pr = np.zeros(nmk)
+    v_pr = np.zeros(nmk)
+    s_pr = np.zeros(S.shape[0] if method == 2 else 0)
+    a_it = np.zeros(nmk)
     for _ in range(nsteps):
-        p = psi if step > 0 else 0.0
-        f = phi if step > 0 else 0.0
-        zhai_update(X, V, A, Aprev, dt, p, f, nm if method == 1 else 0)
-        for i in range(S.shape[0]):
-            S[i] += Sdot[i] * dt
-        step += 1
-        t = t0 + (step - step0) * dt
-        if method == 1 and nm > 0:
-            # generalized contact force at the start of the step, then Newmark on each mode
-            for j in range(nm):
-                Q[j] = A[j] + omega[j] * omega[j] * X[j] + 2.0 * zeta[j] * omega[j] * V[j]
-                qp[j] = X[j] + dt * V[j] + 0.25 * dt * dt * A[j]
-                vp[j] = V[j] + 0.5 * dt * A[j]
-            it = 0
-            while True:
-                for j in range(nm):
-                    # q̈ = Q − ω² q − 2ζω q̇ with q = qp + ¼dt² q̈, q̇ = vp + ½dt q̈
-                    w = omega[j]
-                    den = 1.0 + 0.25 * dt * dt * w * w + zeta[j] * w * dt
-                    acc = (Q[j] - w * w * qp[j] - 2.0 * zeta[j] * w * vp[j]) / den
-                    X[j] = qp[j] + 0.25 * dt * dt * acc
-                    V[j] = vp[j] + 0.5 * dt * acc
-                bad = vehicle_accelerations(t, X, V, S, A, Sdot, tr, ct, irr_t, ext, speed, x_front0, br, wout,
-                                            fout, work, bw, cs_)
-                err = 0.0
-                mag = 1.0
-                for j in range(nm):
-                    Qn[j] = A[j] + omega[j] * omega[j] * X[j] + 2.0 * zeta[j] * omega[j] * V[j]
-                    err = max(err, abs(Qn[j] - Q[j]))
-                    mag = max(mag, abs(Qn[j]))
-                    Q[j] = Qn[j]
-                it += 1
-                if err <= tol * mag:
-                    break
-                if it >= max_iter or not np.isfinite(err):
-                    return t, step, rec, 4, 0
+        if method == 2:
+            step += 1
+            t = t0 + (step - step0) * dt
+            bad, it = newmark_step(t, dt, X, V, S, A, Sdot, x_pr, v_pr, s_pr, a_it, tol, max_iter, tr, ct, irr_t, ext,
+                                   speed, x_front0, br, wout, fout, work, bw, cs_)
+            if it < 0:
+                return t, step, rec, 4, 0
             stats[0] += it
             if it > stats[1]:
                 stats[1] = it
-            for j in range(nm):
-                Aprev[j] = A[j]
         else:
-            bad = vehicle_accelerations(t, X, V, S, A, Sdot, tr, ct, irr_t, ext, speed, x_front0, br, wout, fout,
-                                        work, bw, cs_)
+            p = psi if step > 0 else 0.0
+            f = phi if step > 0 else 0.0
+            zhai_update(X, V, A, Aprev, dt, p, f, nm if method == 1 else 0)
+            for i in range(S.shape[0]):
+                S[i] += Sdot[i] * dt
+            step += 1
+            t = t0 + (step - step0) * dt
+            if method == 1 and nm > 0:
+                # generalized contact force at the start of the step, then Newmark on each mode
+                for j in range(nm):
+                    Q[j] = A[j] + omega[j] * omega[j] * X[j] + 2.0 * zeta[j] * omega[j] * V[j]
+                    qp[j] = X[j] + dt * V[j] + 0.25 * dt * dt * A[j]
+                    vp[j] = V[j] + 0.5 * dt * A[j]
+                it = 0
+                while True:
+                    for j in range(nm):
+                        # q̈ = Q − ω² q − 2ζω q̇ with q = qp + ¼dt² q̈, q̇ = vp + ½dt q̈
+                        w = omega[j]
+                        den = 1.0 + 0.25 * dt * dt * w * w + zeta[j] * w * dt
+                        acc = (Q[j] - w * w * qp[j] - 2.0 * zeta[j] * w * vp[j]) / den
+                        X[j] = qp[j] + 0.25 * dt * dt * acc
+                        V[j] = vp[j] + 0.5 * dt * acc
+                    bad = vehicle_accelerations(t, X, V, S, A, Sdot, tr, ct, irr_t, ext, speed, x_front0, br, wout,
+                                                fout, work, bw, cs_)
+                    err = 0.0
+                    mag = 1.0
+                    for j in range(nm):
+                        Qn[j] = A[j] + omega[j] * omega[j] * X[j] + 2.0 * zeta[j] * omega[j] * V[j]
+                        err = max(err, abs(Qn[j] - Q[j]))
+                        mag = max(mag, abs(Qn[j]))
+                        Q[j] = Qn[j]
+                    it += 1
+                    if err <= tol * mag:
+                        break
+                    if it >= max_iter or not np.isfinite(err):
+                        return t, step, rec, 4, 0
+                stats[0] += it
+                if it > stats[1]:
+                    stats[1] = it
+                for j in range(nm):
+                    Aprev[j] = A[j]
+            else:
+                bad = vehicle_accelerations(t, X, V, S, A, Sdot, tr, ct, irr_t, ext, speed, x_front0, br, wout, fout,
+                                            work, bw, cs_)
         if not finite(X):
             return t, step, rec, 1, 0
         if bad > 0:
@@ -500,8 +565,9 @@ class VehicleSystem:
                  method: str = "dbc", tol: float = 1e-6, max_iter: int = 50, force_bound: float = 20.0) -> dict:
         """Integrate from X0 (default: static equilibrium) at rest. Returns recorded arrays and status.
 
-        method "dbc" (monolithic, Zhai) or "eft" (vehicle Zhai, bridge Newmark, forces iterated to the
-        relative tolerance ``tol``). A wheel force above ``force_bound`` × its static load, a non-finite
+        method "dbc" (monolithic, Zhai), "dbc-newmark" (monolithic, Newmark average acceleration, the
+        accelerations iterated to the relative tolerance ``tol``) or "eft" (vehicle Zhai, bridge Newmark,
+        forces iterated to ``tol``); ``max_iter`` iterations at most per step. A wheel force above ``force_bound`` × its static load, a non-finite
         state or a wheelset beyond the contact table stops the run ("diverged", with where and when).
         """
         tr = self.train
@@ -528,7 +594,7 @@ class VehicleSystem:
         args = self.args()
         stats = np.zeros(2)
         n_bound = force_bound * 0.5 * tr.ws_load
-        code_of = {"dbc": 0, "eft": 1}
+        code_of = {"dbc": 0, "eft": 1, "dbc-newmark": 2}
         while step < n_steps:
             m = min(chunk, n_steps - step)
             t, step, rec, code, info = vehicle_steps(X, V, S, A, Aprev, t, dt, m, step, every, rec, Xo, Vo, Ao, Wo,
@@ -549,7 +615,7 @@ class VehicleSystem:
         if code == 1:
             return "non-finite state"
         if code == 4:
-            return "EFT force iteration did not converge (reduce analysis.dt)"
+            return "EFT or Newmark iteration did not converge (reduce analysis.dt)"
         w = info - 1
         car = int(tr.ws_car[w])
         where = f"car {car + 1} ({tr.car_names[car]}), wheelset {w - int(np.flatnonzero(tr.ws_car == car)[0]) + 1}"

@@ -1,5 +1,5 @@
-"""Coupled vehicle–bridge verification (paper §4.1, §4.3): DBC against rigid track and against EFT,
-step-size and mode-count convergence."""
+"""Coupled vehicle–bridge verification (paper §4.1, §4.3): DBC against rigid track and against EFT, Zhai's
+explicit method against Newmark's implicit average acceleration, step-size and mode-count convergence."""
 
 from __future__ import annotations
 
@@ -34,9 +34,10 @@ def dbc_wind_vehicle() -> list[Check]:
                   d, 0.0, 0.03, relative=False, note=f"rigid-track level {steady:.4f} m (paper Fig. 3: 0.04-0.06 m)")]
 
 
-def _vehicle_bridge(solver: str = "dbc", dt: float = 1e-4, modes: int | None = None):
+def _vehicle_bridge(solver: str = "dbc", dt: float = 1e-4, modes: int | None = None, integrator: str = "zhai"):
     sc = wvb.load_scenario("vehicle-bridge")
     sc.analysis.solver = solver
+    sc.analysis.integrator = integrator
     sc.analysis.dt = dt
     sc.analysis.output_every = max(1, int(round(5e-4 / dt)))
     if modes is not None:
@@ -71,6 +72,17 @@ def dbc_vs_eft() -> list[Check]:
                                               f"{b.attrs['eft_iterations_mean']:.2f} mean, "
                                               f"{b.attrs['eft_iterations_max']} max"))
     return out
+
+
+@case("zhai-vs-newmark")
+def zhai_vs_newmark() -> list[Check]:
+    """§4.3 by DBC with two integrators: Zhai's explicit method (ψ = φ = ½) and Newmark's average
+    acceleration (implicit, accelerations iterated each step) — a second method for the same equations."""
+    a, b = _vehicle_bridge("dbc"), _vehicle_bridge("dbc", integrator="newmark")
+    pa, pb = _peaks(a), _peaks(b)
+    note = (f"Newmark iterations per step {b.attrs['eft_iterations_mean']:.2f} mean, "
+            f"{b.attrs['eft_iterations_max']} max (tolerance {b.attrs['eft_tolerance']:g})")
+    return [Check("zhai-vs-newmark", f"peak {k}: Newmark vs Zhai", pb[k], pa[k], 0.02, note=note) for k in pa]
 
 
 @case("coupled-convergence")
