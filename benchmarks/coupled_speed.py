@@ -44,7 +44,7 @@ def main():
                 out = s.simulate(1e-4, a.duration, X0=X0, every=10, method=method)
                 wall = min(wall, time.perf_counter() - t0)
             rows.append((law, method, wall / a.duration, a.duration / wall, out["status"],
-                         out.get("eft_iterations_mean", 0)))
+                         out.get("iterations_mean", 0)))
     print(f"case study, {s.train.n_cars} cars ({s.train.n_dof} DOF), {s.n_modes} bridge modes, {a.speed:g} km/h, "
           f"dt 1e-4 s, wind on cars and deck ({len(s.history[1])} force histories)")
     dbc0 = rows[0][2]

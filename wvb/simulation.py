@@ -96,9 +96,10 @@ def run_multibody(sc: Scenario, bridge, progress=None) -> xr.Dataset:
         ds.attrs["bridge_length_m"] = float(system.line.x_range[1])
     ds.attrs["car_lengths_m"] = np.asarray(system.train.car_length, float)
     if (an.solver == "eft" and nm) or method == "dbc-newmark":
-        ds.attrs["eft_tolerance"] = an.eft_tolerance
-        ds.attrs["eft_iterations_mean"] = out["eft_iterations_mean"]
-        ds.attrs["eft_iterations_max"] = out["eft_iterations_max"]
+        key = "newmark" if method == "dbc-newmark" else "eft"  # the iteration of each step
+        ds.attrs[f"{key}_tolerance"] = an.eft_tolerance
+        ds.attrs[f"{key}_iterations_mean"] = out["iterations_mean"]
+        ds.attrs[f"{key}_iterations_max"] = out["iterations_max"]
     return ds
 
 

@@ -118,7 +118,7 @@ def test_interpolation_kernel():
     for x in (-10.0, -3.33, 12.7, 40.0):
         irregularity_at(irr.x0, irr.dx, tab, x, out)
         for k in range(4):
-            assert out[k] == pytest.approx(np.interp(x, irr.x, tab[k]), abs=1e-15)
+            assert out[k] == pytest.approx(np.interp(x, irr.x, tab[:, k]), abs=1e-15)
     irregularity_at(irr.x0, irr.dx, tab, 1000.0, out)
     assert np.all(out == 0.0)
 

@@ -218,8 +218,9 @@ class TrackIrregularity:
         return getattr(self, name)
 
     def rail_table(self) -> np.ndarray:
-        """(4, n) array z_left, z_right, y_left, y_right [m] for :func:`irregularity_at`."""
-        return np.ascontiguousarray(np.stack([self.z_left, self.z_right, self.y_left, self.y_right]))
+        """(n, 4) array, columns z_left, z_right, y_left, y_right [m], for :func:`irregularity_at` (one row
+        per x node, so that a lookup reads one or two cache lines)."""
+        return np.ascontiguousarray(np.column_stack([self.z_left, self.z_right, self.y_left, self.y_right]))
 
     def rms(self) -> dict[str, float]:
         """RMS of each component [m or rad] and of the rails [m] (about the mean)."""
@@ -374,28 +375,27 @@ def estimate_psd(signal: np.ndarray, spacing: float, segment_length: float) -> t
     return 2 * math.pi * f, P / (2 * math.pi)
 
 
-@njit(cache=True)
+@njit(cache=True, inline="always")  # inlined: called per wheelset and step
 def irregularity_at(x0, dx, table, x, out):
     """Rail irregularities at x [m] by linear interpolation (numba; zero outside the table).
 
-    table : (4, n) z_left, z_right, y_left, y_right [m] (:meth:`TrackIrregularity.rail_table`) on x0 + i dx.
+    table : (n, 4) z_left, z_right, y_left, y_right [m] (:meth:`TrackIrregularity.rail_table`) on x0 + i dx.
     Fills out (8,) with the four values [m] and their slopes d/dx [-] (multiply by the speed for rates).
     """
-    n = table.shape[1]
+    n = table.shape[0]
     t = (x - x0) / dx
     if t < 0.0 or t > n - 1:
         for k in range(8):
             out[k] = 0.0
         return
-    i = int(t)
-    if i >= n - 1:
-        i = n - 2
+    i = min(int(t), n - 2)
     f = t - i
+    inv_dx = 1.0 / dx
     for k in range(4):
-        v0 = table[k, i]
-        v1 = table[k, i + 1]
+        v0 = table[i, k]
+        v1 = table[i + 1, k]
         out[k] = v0 + f * (v1 - v0)
-        out[4 + k] = (v1 - v0) / dx
+        out[4 + k] = (v1 - v0) * inv_dx
 
 
 def plot_irregularity_psd(irr: TrackIrregularity, path, segment_length: float | None = None):

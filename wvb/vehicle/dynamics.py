@@ -23,6 +23,7 @@ from numba import njit
 
 from wvb.bridge.modal import rail_shape_slope
 from wvb.solver.kernels import zhai_update
+from wvb.track.irregularity import irregularity_at
 from wvb.vehicle import kernel as K
 from wvb.vehicle.model import TrainArrays
 
@@ -51,12 +52,12 @@ class ContactModel:
 
 @dataclass
 class Irregularity:
-    """Rail irregularities on x = x0 + k·dx [m]: table (4, n) z_left, z_right, y_left, y_right [m]
+    """Rail irregularities on x = x0 + k·dx [m]: table (n, 4) z_left, z_right, y_left, y_right [m]
     (``TrackIrregularity.rail_table``); zero outside; faded in over the first ``fade`` seconds."""
 
     x0: float = 0.0
     dx: float = 1.0
-    table: np.ndarray = field(default_factory=lambda: np.zeros((4, 2)))
+    table: np.ndarray = field(default_factory=lambda: np.zeros((2, 4)))
     fade: float = 0.5
 
     @classmethod
@@ -72,44 +73,27 @@ class Irregularity:
 @njit(cache=True, inline="always")  # inlined: a call per wheel would cost more than the work
 def track_state(x, t, speed, irr_x0, irr_dx, irr, t_fade, b, out, tmp):
     """Track centre line at x from the rail irregularities: lateral, vertical, roll (cross-level / 2b), yaw
-    and their rates (out (8,)) [m, rad, m/s, rad/s]; tmp (8,) scratch (unused, kept for the signature).
+    and their rates (out (8,)) [m, rad, m/s, rad/s]; tmp (8,) scratch; irr (n, 4) the rail table
+    (``TrackIrregularity.rail_table``).
 
-    irr (n, 4): rows z_left, z_right, y_left, y_right [m] at x0 + i dx, interleaved so that one lookup reads
-    one or two cache lines (linear interpolation as ``wvb.track.irregularity.irregularity_at``, zero outside).
     The irregularities grow from zero over the first ``t_fade`` seconds (smoothstep), so that the train
     starts from its static equilibrium on smooth rails without a jolt; the approach track gives the
     transient room to decay before the bridge.
     """
-    n = irr.shape[0]
-    u = (x - irr_x0) / irr_dx
-    if u < 0.0 or u > n - 1:
-        for k in range(8):
-            out[k] = 0.0
-        return
-    i = min(int(u), n - 2)
-    w = u - i
-    zl = irr[i, 0] + w * (irr[i + 1, 0] - irr[i, 0])
-    zr = irr[i, 1] + w * (irr[i + 1, 1] - irr[i, 1])
-    yl = irr[i, 2] + w * (irr[i + 1, 2] - irr[i, 2])
-    yr = irr[i, 3] + w * (irr[i + 1, 3] - irr[i, 3])
-    inv_dx = 1.0 / irr_dx  # slopes d/dx; × speed = rates
-    dzl = (irr[i + 1, 0] - irr[i, 0]) * inv_dx
-    dzr = (irr[i + 1, 1] - irr[i, 1]) * inv_dx
-    dyl = (irr[i + 1, 2] - irr[i, 2]) * inv_dx
-    dyr = (irr[i + 1, 3] - irr[i, 3]) * inv_dx
+    irregularity_at(irr_x0, irr_dx, irr, x, tmp)
     f, df = 1.0, 0.0
     if t_fade > 0.0 and t < t_fade:
-        q = t / t_fade
-        f = q * q * (3.0 - 2.0 * q)
-        df = 6.0 * q * (1.0 - q) / t_fade
+        u = t / t_fade
+        f = u * u * (3.0 - 2.0 * u)
+        df = 6.0 * u * (1.0 - u) / t_fade
     h2b = 0.5 / b
-    out[0] = f * 0.5 * (yl + yr)
-    out[1] = f * 0.5 * (zl + zr)
-    out[2] = f * (zl - zr) * h2b
-    out[3] = f * 0.5 * (dyl + dyr)
-    out[4] = speed * out[3] + df * 0.5 * (yl + yr)
-    out[5] = f * speed * 0.5 * (dzl + dzr) + df * 0.5 * (zl + zr)
-    out[6] = (f * speed * (dzl - dzr) + df * (zl - zr)) * h2b
+    out[0] = f * 0.5 * (tmp[2] + tmp[3])
+    out[1] = f * 0.5 * (tmp[0] + tmp[1])
+    out[2] = f * (tmp[0] - tmp[1]) * h2b
+    out[3] = f * 0.5 * (tmp[6] + tmp[7])
+    out[4] = speed * out[3] + df * 0.5 * (tmp[2] + tmp[3])
+    out[5] = f * speed * 0.5 * (tmp[4] + tmp[5]) + df * 0.5 * (tmp[0] + tmp[1])
+    out[6] = (f * speed * (tmp[4] - tmp[5]) + df * (tmp[0] - tmp[1])) * h2b
     out[7] = 0.0
 
 
@@ -482,7 +466,7 @@ class VehicleSystem:
     def args(self):
         irr = self.irregularity
         return (train_tuple(self.train), contact_tuple(self.contact),
-                (float(irr.x0), float(irr.dx), np.ascontiguousarray(np.asarray(irr.table, float).T), float(irr.fade)),
+                (float(irr.x0), float(irr.dx), np.ascontiguousarray(irr.table, float), float(irr.fade)),
                 (np.ascontiguousarray(self.external, float).reshape(-1, 3), float(self.history[0]),
                  np.asarray(self.history[1], np.int64), np.ascontiguousarray(self.history[2], float)),
                 float(self.speed), float(self.x_front0),
@@ -567,7 +551,8 @@ class VehicleSystem:
 
         method "dbc" (monolithic, Zhai), "dbc-newmark" (monolithic, Newmark average acceleration, the
         accelerations iterated to the relative tolerance ``tol``) or "eft" (vehicle Zhai, bridge Newmark,
-        forces iterated to ``tol``); ``max_iter`` iterations at most per step. A wheel force above ``force_bound`` × its static load, a non-finite
+        forces iterated to ``tol``); ``max_iter`` iterations at most per step ("iterations_mean",
+        "iterations_max" in the result). A wheel force above ``force_bound`` × its static load, a non-finite
         state or a wheelset beyond the contact table stops the run ("diverged", with where and when).
         """
         tr = self.train
@@ -608,7 +593,7 @@ class VehicleSystem:
                 progress(step, n_steps)
         return {"t": to[:rec], "X": Xo[:rec], "V": Vo[:rec], "A": Ao[:rec], "W": Wo[:rec], "F": Fo[:rec],
                 "status": status, "message": message, "X_static": X_static,
-                "eft_iterations_mean": float(stats[0] / max(step, 1)), "eft_iterations_max": int(stats[1])}
+                "iterations_mean": float(stats[0] / max(step, 1)), "iterations_max": int(stats[1])}
 
     def _why(self, code: int, info: int, force_bound: float) -> str:
         tr = self.train

@@ -80,8 +80,8 @@ def zhai_vs_newmark() -> list[Check]:
     acceleration (implicit, accelerations iterated each step) — a second method for the same equations."""
     a, b = _vehicle_bridge("dbc"), _vehicle_bridge("dbc", integrator="newmark")
     pa, pb = _peaks(a), _peaks(b)
-    note = (f"Newmark iterations per step {b.attrs['eft_iterations_mean']:.2f} mean, "
-            f"{b.attrs['eft_iterations_max']} max (tolerance {b.attrs['eft_tolerance']:g})")
+    note = (f"Newmark iterations per step {b.attrs['newmark_iterations_mean']:.2f} mean, "
+            f"{b.attrs['newmark_iterations_max']} max (tolerance {b.attrs['newmark_tolerance']:g})")
     return [Check("zhai-vs-newmark", f"peak {k}: Newmark vs Zhai", pb[k], pa[k], 0.02, note=note) for k in pa]
 
 
