@@ -15,9 +15,9 @@ sliding is on the table (in full sliding FASTSIM depends only on the direction o
 - g = (ρ − 1)/(ρ + 1) for ρ = a/b in [0.1, 10] (clamped outside).
 The nodes store (fx, fy, ma, mb)/s (at s = 0 its limit, evaluated at R = 1e-9), contiguously per node;
 quadrilinear interpolation of these and a product with s makes the small-creepage limit exactly FASTSIM's
-linear one (interpolating f itself would give the secant of the creep curve over the first s-interval). The interpolation error
-against direct FASTSIM on the same grid is measured in ``tests/contact/test_fastsim_table.py`` and
-``benchmarks/contact_speed.py``.
+linear one (interpolating f itself would give the secant of the creep curve over the first s-interval).
+The interpolation error against direct FASTSIM on the same grid and against converged FASTSIM is measured
+in ``tests/contact/test_fastsim_table.py`` (a few % of μN at most, a few 0.1 % on average).
 """
 
 from __future__ import annotations
@@ -53,7 +53,7 @@ def _octahedral_direction(ox: np.ndarray, oy: np.ndarray):
 @lru_cache(maxsize=2)
 def fastsim_table(nx: int = TABLE_GRID[0], ny: int = TABLE_GRID[1], shape: tuple = TABLE_SHAPE) -> np.ndarray:
     """The table (ns, nox, noy, ng, 4) of (fx, fy, ma, mb) [-] of FASTSIM on the nx × ny grid (see module
-    docstring), float32, built in about a second and kept per process."""
+    docstring), float32, built in about 4 s and kept per process."""
     ns, nox, noy, ng = shape
     s = np.linspace(0.0, 1.0, ns)
     g = np.linspace(*_rho_map(np.array(RHO_RANGE)), ng)

@@ -101,12 +101,13 @@ def track_state(x, t, speed, irr_x0, irr_dx, irr, t_fade, b, out, tmp):
 def vehicle_accelerations(t, X, V, S, A, Sdot, tr, ct, irr_t, ext, speed, x_front0, br, wout, fout, work, bw, cs_):
     """Accelerations A of all DOFs and damper-state rates Sdot; wout (nw, 2, N_WOUT), fout (nc,).
 
-    tr: train arrays tuple; ct: (table, y0, dy, G, mu, law, half gauge, FASTSIM table tuple) (:func:`contact_tuple`);
-    irr_t: (x0, dx, values);
+    tr: train arrays tuple; ct: (table, y0, dy, G, mu, law, half gauge, FASTSIM table tuple)
+    (:func:`contact_tuple`); irr_t: (x0, dx, rail table (n, 4), fade time);
     ext: (ramps (ne, 3) rows [state index, force amplitude [N], ramp time [s]], history step [s], history
-    state indices (nh,), histories (nh, nt) [N or N m] from t = 0) — the external (wind) forces; br: bridge (ω, ζ, line tuple of
-    LineShapes.kernel_tuple) with nm = len(ω) modes first in the state (nm = 0: rigid track); bw (6, nm)
-    and cs_ (from :func:`contact_scratch`) scratch. Returns index+1 of the first wheelset that left the contact table, else 0.
+    state indices (nh,), histories (nh, nt) [N or N m] from t = 0) — the external (wind) forces; br: bridge
+    (ω, ζ, line tuple of LineShapes.kernel_tuple) with nm = len(ω) modes first in the state (nm = 0: rigid
+    track); bw (6, nm) and cs_ (from :func:`contact_scratch`) scratch. Returns index+1 of the first wheelset
+    that left the contact table, else 0.
     """
     (minv, body_dof, body_mass, el_idx, el_G, comp_el, comp_axis, comp_law, comp_par, comp_tab, table, comp_state,
      ws_dof, ws_x, ws_r0, comp_nl, lin_p, lin_i, lin_k, lin_c, lin_car, lin_TK, lin_TC) = tr
@@ -263,8 +264,8 @@ def vehicle_steps(X, V, S, A, Aprev, t0, dt, nsteps, step0, every, rec, Xo, Vo, 
     method 2 — DBC with Newmark average acceleration (γ = ½, β = ¼, implicit) on the whole state and
     the damper states by the trapezoidal rule: the end-of-step accelerations a are found by fixed-point
     iteration a ← A(x(a), ẋ(a)), x = x_p + ¼Δt² a, ẋ = ẋ_p + ½Δt a, until max |Δa| ≤ ``tol`` × (max |a| +
-    1 m/s²) (at most ``max_iter``; stats as EFT). The iteration contracts by about ¼Δt² ω² + ½Δt c/m of the
-    stiffest and most damped DOF (the wheel–rail contact: ~1e-2 at Δt = 1e-4 s).
+    1 m/s²) (at most ``max_iter``; stats as EFT). The iteration contracts by about ¼Δt² ω² + ½Δt c/m of
+    the stiffest and most damped DOF (the wheel–rail contact: ~1e-2 at Δt = 1e-4 s).
     Returns (t, step, rec, status, info): status 0 ok, 1 non-finite state, 2 a wheelset beyond the contact
     table, 3 a wheel force above ``n_bound`` × its static load (info = wheelset index + 1), 4 EFT or Newmark
     iteration not converged.
