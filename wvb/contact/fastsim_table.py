@@ -80,50 +80,63 @@ def _rho_map(rho):
 SHAPE_AXIS = tuple(float(_rho_map(r)) for r in RHO_RANGE)
 
 
-@njit(cache=True, inline="always")
-def _axis(u, lo, hi, n):
-    """Cell index and weight of u on n uniform nodes from lo to hi (clamped)."""
-    p = (u - lo) / (hi - lo) * (n - 1)
-    if p <= 0.0:
-        return 0, 0.0
-    if p >= n - 1:
-        return n - 2, 1.0
-    k = int(p)
-    return k, p - k
-
-
-@njit(cache=True)
-def fastsim_table_batch(tab, nx, ny, g_lo, g_hi, a, b, N, cx, cy, spin, mu, G, C11, C22, C23, out):
-    """(Fx, Fy, Mz) [N, N, N m] of many contacts from the FASTSIM table (numba); arguments as
-    :func:`wvb.contact.creep.fastsim_batch_grid` (out (n, 3)), with tab from :func:`fastsim_table` for the
-    nx × ny grid and g_lo, g_hi its shape-axis range ((ρ − 1)/(ρ + 1) at RHO_RANGE)."""
-    ns, nox, noy, ng = tab.shape[0], tab.shape[1], tab.shape[2], tab.shape[3]
-    S = fastsim_pressure_sum(nx, ny)
+@njit(cache=True, fastmath=True)
+def _table_coordinates(tab_shape, g_lo, g_hi, S, a, b, N, cx, cy, spin, mu, G, C11, C22, C23, pos):
+    """Positions of each contact on the table's four axes in node units, clamped (pos rows 0…3), and the
+    force scale μN s (row 4; 0 without load): straight-line arithmetic that vectorizes over the contacts."""
+    ns, nox, noy, ng = tab_shape
     for w in range(a.shape[0]):
-        if not N[w] > 0.0:
-            out[w, 0] = 0.0
-            out[w, 1] = 0.0
-            out[w, 2] = 0.0
-            continue
+        loaded = N[w] > 0.0
+        Nw = N[w] if loaded else 1.0
         ab = a[w] * b[w]
-        gt = G * ab * S / (mu[w] * N[w])  # G / T
+        gt = G * ab * S / (mu[w] * Nw)  # G / T
         ux = 0.375 * C11[w] * gt * cx[w]
         uy = 0.375 * C22[w] * gt * cy[w]
         v = (4.0 / math.pi) * C23[w] * gt * spin[w] * math.sqrt(ab)  # usy = a² φ/(L3 T)
         R = abs(ux) + abs(uy) + abs(v)
-        if R > 0.0:
-            iR = 1.0 / R
-            ox = ux * iR
-            oy = uy * iR
-            if v < 0.0:
-                ox, oy = (1.0 - abs(oy)) * math.copysign(1.0, ox), (1.0 - abs(ox)) * math.copysign(1.0, oy)
-        else:
-            ox = oy = 0.0
+        iR = 1.0 / max(R, 1e-300)  # R = 0: all slopes 0, any direction
+        ox = ux * iR
+        oy = uy * iR
+        lower = v < 0.0  # octahedral fold of the lower half
+        fx = (1.0 - abs(oy)) * math.copysign(1.0, ox)
+        fy = (1.0 - abs(ox)) * math.copysign(1.0, oy)
+        ox = fx if lower else ox
+        oy = fy if lower else oy
         sR = R / (R + 1.0)
-        i0, ws = _axis(sR, 0.0, 1.0, ns)
-        i1, wd = _axis(ox, -1.0, 1.0, nox)
-        i2, wt = _axis(oy, -1.0, 1.0, noy)
-        i3, wg = _axis((a[w] - b[w]) / (a[w] + b[w]), g_lo, g_hi, ng)
+        gr = (a[w] - b[w]) / max(a[w] + b[w], 1e-300)  # a = b = 0 without load
+        pos[0, w] = sR * (ns - 1)
+        pos[1, w] = (ox + 1.0) * 0.5 * (nox - 1)
+        pos[2, w] = (oy + 1.0) * 0.5 * (noy - 1)
+        pos[3, w] = min(max((gr - g_lo) / (g_hi - g_lo), 0.0), 1.0) * (ng - 1)
+        pos[4, w] = mu[w] * N[w] * sR if loaded else 0.0
+
+
+@njit(cache=True, inline="always")
+def _cell(p, n):
+    """Cell index and weight of a position p ∈ [0, n − 1] in node units."""
+    k = min(int(p), n - 2)
+    return k, p - k
+
+
+@njit(cache=True)
+def fastsim_table_batch(tab, nx, ny, g_lo, g_hi, a, b, N, cx, cy, spin, mu, G, C11, C22, C23, out, pos):
+    """(Fx, Fy, Mz) [N, N, N m] of many contacts from the FASTSIM table (numba); arguments as
+    :func:`wvb.contact.creep.fastsim_batch_grid` (out (n, 3)), with tab from :func:`fastsim_table` for the
+    nx × ny grid, g_lo, g_hi its shape-axis range ((ρ − 1)/(ρ + 1) at RHO_RANGE) and pos (5, n) scratch."""
+    ns, nox, noy, ng = tab.shape[0], tab.shape[1], tab.shape[2], tab.shape[3]
+    _table_coordinates((ns, nox, noy, ng), g_lo, g_hi, fastsim_pressure_sum(nx, ny), a, b, N, cx, cy, spin, mu,
+                       G, C11, C22, C23, pos)
+    for w in range(a.shape[0]):
+        sc = pos[4, w]
+        if sc == 0.0:
+            out[w, 0] = 0.0
+            out[w, 1] = 0.0
+            out[w, 2] = 0.0
+            continue
+        i0, ws = _cell(pos[0, w], ns)
+        i1, wd = _cell(pos[1, w], nox)
+        i2, wt = _cell(pos[2, w], noy)
+        i3, wg = _cell(pos[3, w], ng)
         f0 = 0.0
         f1 = 0.0
         f2 = 0.0
@@ -141,7 +154,6 @@ def fastsim_table_batch(tab, nx, ny, g_lo, g_hi, a, b, N, cx, cy, spin, mu, G, C
                         f1 += ww * node[1]
                         f2 += ww * node[2]
                         f3 += ww * node[3]
-        sc = mu[w] * N[w] * sR
         out[w, 0] = f0 * sc
         out[w, 1] = f1 * sc
         out[w, 2] = (a[w] * f2 - b[w] * f3) * sc

@@ -109,7 +109,7 @@ def vehicle_accelerations(t, X, V, S, A, Sdot, tr, ct, irr_t, ext, speed, x_fron
     track); bw (6, nm) and cs_ (from :func:`contact_scratch`) scratch. Returns index+1 of the first wheelset
     that left the contact table, else 0.
     """
-    (minv, body_dof, body_mass, el_idx, el_G, comp_el, comp_axis, comp_law, comp_par, comp_tab, table, comp_state,
+    (minv, body_dof, body_mass, nl_idx, nl_g, comp_el, comp_axis, comp_law, comp_par, comp_tab, table, comp_state,
      ws_dof, ws_x, ws_r0, comp_nl, lin_p, lin_i, lin_k, lin_c, lin_car, lin_TK, lin_TC) = tr
     ctab, y0, dy, Gm, mu, law, b, ftab = ct
     omega, zeta, line = br
@@ -121,8 +121,8 @@ def vehicle_accelerations(t, X, V, S, A, Sdot, tr, ct, irr_t, ext, speed, x_fron
         A[i] = 0.0
     for i in range(Sdot.shape[0]):
         Sdot[i] = 0.0
-    K.element_forces(X, V, S, A, Sdot, el_idx, el_G, comp_el, comp_axis, comp_law, comp_par, comp_tab, table,
-                     comp_state, fout, comp_nl, lin_p, lin_i, lin_k, lin_c, lin_car, lin_TK, lin_TC)
+    K.element_forces(X, V, S, A, Sdot, nl_idx, nl_g, comp_law, comp_par, comp_tab, table, comp_state, fout, comp_nl,
+                     lin_p, lin_i, lin_k, lin_c, lin_car, lin_TK, lin_TC)
     for bdy in range(body_dof.shape[0]):
         iz = body_dof[bdy, 2]
         if iz >= 0:
@@ -375,8 +375,10 @@ def contact_scratch(nw, mu, nm):
 
 
 def train_tuple(tr: TrainArrays):
-    """The TrainArrays fields the kernels need, as a tuple of arrays."""
-    return (tr.minv, tr.body_dof, tr.body_mass, tr.el_idx, tr.el_G, tr.comp_el, tr.comp_axis, tr.comp_law,
+    """The TrainArrays fields the kernels need, as a tuple of arrays (the nonlinear components' G rows
+    compacted by :func:`kernel.nonlinear_rows`)."""
+    nl_idx, nl_g = K.nonlinear_rows(tr)
+    return (tr.minv, tr.body_dof, tr.body_mass, nl_idx, nl_g, tr.comp_el, tr.comp_axis, tr.comp_law,
             tr.comp_par, tr.comp_tab.astype(np.int64), tr.table if len(tr.table) else np.zeros((2, 2)), tr.comp_state,
             tr.ws_dof, tr.ws_x, tr.ws_r0, tr.comp_nl.astype(np.int64), tr.lin_indptr.astype(np.int64),
             tr.lin_indices.astype(np.int64), tr.lin_K.astype(float), tr.lin_C.astype(float),

@@ -60,30 +60,31 @@ def car_linear_forces(X, Vel, Q, lin_car, TK, TC):
 
 
 @njit(cache=True)
-def element_forces(X, Vel, S, Q, Sdot, el_idx, el_G, comp_el, comp_axis, comp_law, comp_par, comp_tab, table,
-                   comp_state, fout, comp_nl, indptr, indices, Kd, Cd, lin_car, TK, TC):
+def element_forces(X, Vel, S, Q, Sdot, nl_idx, nl_g, comp_law, comp_par, comp_tab, table, comp_state, fout, comp_nl,
+                   indptr, indices, Kd, Cd, lin_car, TK, TC):
     """Add suspension forces to Q: the linear components as −(K X + C Ẋ) (dense per-car blocks
-    lin_car/TK/TC, CSR indptr, indices, Kd, Cd between cars), the nonlinear ones (``comp_nl``) as −Gᵀ f with
-    fout[c] = f; damper-state rates into Sdot."""
+    lin_car/TK/TC, CSR indptr, indices, Kd, Cd between cars), the nonlinear ones (``comp_nl``) as −gᵀ f with
+    fout[c] = f, where row k of nl_idx, nl_g (n_nl, m) holds the state indices and weights of component
+    comp_nl[k]'s deformation (the nonzeros of its element's G row, padded with weight 0); damper-state rates
+    into Sdot."""
     car_linear_forces(X, Vel, Q, lin_car, TK, TC)
-    for r in range(indptr.shape[0] - 1):
-        acc = 0.0
-        for p in range(indptr[r], indptr[r + 1]):
-            j = indices[p]
-            acc += Kd[p] * X[j] + Cd[p] * Vel[j]
-        Q[r] -= acc
+    if Kd.shape[0] > 0:
+        for r in range(indptr.shape[0] - 1):
+            acc = 0.0
+            for p in range(indptr[r], indptr[r + 1]):
+                j = indices[p]
+                acc += Kd[p] * X[j] + Cd[p] * Vel[j]
+            Q[r] -= acc
+    m = nl_idx.shape[1]
     for ci in range(comp_nl.shape[0]):
         c = comp_nl[ci]
-        e = comp_el[c]
-        a = comp_axis[c]
         d = 0.0
         v = 0.0
-        for j in range(12):
-            i = el_idx[e, j]
-            if i >= 0:
-                g = el_G[e, a, j]
-                d += g * X[i]
-                v += g * Vel[i]
+        for j in range(m):
+            i = nl_idx[ci, j]
+            g = nl_g[ci, j]
+            d += g * X[i]
+            v += g * Vel[i]
         law = comp_law[c]
         p = comp_par[c]
         if law == LINEAR:
@@ -114,10 +115,25 @@ def element_forces(X, Vel, S, Q, Sdot, el_idx, el_G, comp_el, comp_axis, comp_la
         else:
             f = 0.0
         fout[c] = f
-        for j in range(12):
-            i = el_idx[e, j]
-            if i >= 0:
-                Q[i] -= el_G[e, a, j] * f
+        for j in range(m):
+            Q[nl_idx[ci, j]] -= nl_g[ci, j] * f
+
+
+def nonlinear_rows(tr) -> tuple[np.ndarray, np.ndarray]:
+    """(nl_idx, nl_g) of :func:`element_forces` from TrainArrays: each nonlinear component's nonzero G-row
+    entries, padded to the longest with index 0 and weight 0."""
+    rows = []
+    for c in tr.comp_nl:
+        e, a = tr.comp_el[c], tr.comp_axis[c]
+        keep = (tr.el_idx[e] >= 0) & (tr.el_G[e, a] != 0.0)
+        rows.append((tr.el_idx[e][keep], tr.el_G[e, a][keep]))
+    m = max((len(r[0]) for r in rows), default=1)
+    idx = np.zeros((len(rows), m), np.int64)
+    g = np.zeros((len(rows), m))
+    for k, (i, w) in enumerate(rows):
+        idx[k, :len(i)] = i
+        g[k, :len(w)] = w
+    return idx, g
 
 
 def kernel_table(table: np.ndarray) -> np.ndarray:
@@ -248,7 +264,7 @@ def creep_all(cw, G, mu, law, mu_arr, creep, work, ftab):
         return
     if law == 3:
         fastsim_table_batch(ftab[0], ftab[1], ftab[2], ftab[3], ftab[4], cw[CW_A], cw[CW_B], cw[CW_N], cw[CW_CX],
-                            cw[CW_CY], cw[CW_SP], mu_arr, G, cw[CW_C11], cw[CW_C22], cw[CW_C23], creep)
+                            cw[CW_CY], cw[CW_SP], mu_arr, G, cw[CW_C11], cw[CW_C22], cw[CW_C23], creep, work)
         return
     for k in range(n):
         if cw[CW_N, k] > 0.0:
