@@ -32,7 +32,7 @@ from wvb.contact.creep import fastsim_normalized, fastsim_pressure_sum
 
 __all__ = ["fastsim_table", "fastsim_table_batch", "TABLE_SHAPE", "TABLE_GRID", "RHO_RANGE", "SHAPE_AXIS"]
 
-#: Nodes along s, ox, oy and g (float32 values: 18.6 MB).
+#: Nodes along s, ox, oy and g (37 MB of float64 values).
 TABLE_SHAPE = (33, 41, 41, 21)
 #: FASTSIM grid the table is made from: finer than the direct default (10 × 10), since it is made once.
 TABLE_GRID = (20, 20)
@@ -53,7 +53,7 @@ def _octahedral_direction(ox: np.ndarray, oy: np.ndarray):
 @lru_cache(maxsize=2)
 def fastsim_table(nx: int = TABLE_GRID[0], ny: int = TABLE_GRID[1], shape: tuple = TABLE_SHAPE) -> np.ndarray:
     """The table (ns, nox, noy, ng, 4) of (fx, fy, ma, mb) [-] of FASTSIM on the nx × ny grid (see module
-    docstring), float32, built in about 4 s and kept per process."""
+    docstring), built in about 4 s and kept per process."""
     ns, nox, noy, ng = shape
     s = np.linspace(0.0, 1.0, ns)
     g = np.linspace(*_rho_map(np.array(RHO_RANGE)), ng)
@@ -69,7 +69,7 @@ def fastsim_table(nx: int = TABLE_GRID[0], ny: int = TABLE_GRID[1], shape: tuple
     work = np.empty((10, flat[0].size))
     fastsim_normalized(*flat, int(nx), int(ny), work)
     tab = np.stack([work[5 + k].reshape(shape) / Ss for k in range(4)], axis=-1)
-    return np.ascontiguousarray(tab, dtype=np.float32)
+    return np.ascontiguousarray(tab, dtype=np.float64)  # float32 halves the memory but is ~5 % slower per step
 
 
 def _rho_map(rho):

@@ -393,7 +393,7 @@ def contact_tuple(cm: ContactModel):
 
         ftab = (fastsim_table(), TABLE_GRID[0], TABLE_GRID[1], SHAPE_AXIS[0], SHAPE_AXIS[1])
     else:
-        ftab = (np.zeros((2, 2, 2, 2, 4), np.float32), 1, 1, -1.0, 1.0)
+        ftab = (np.zeros((2, 2, 2, 2, 4)), 1, 1, -1.0, 1.0)
     return (K.kernel_table(cm.table), float(cm.y0), float(cm.dy), float(cm.shear_modulus), float(cm.mu),
             int(cm.law), float(cm.half_gauge), ftab)
 
