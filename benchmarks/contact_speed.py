@@ -3,8 +3,9 @@
 An 8-car train has 64 wheels. One time step of contact = Hertz ellipses from the curvatures and the normal
 forces (``hertz_batch``), Kalker's coefficients (``kalker_batch``) and FASTSIM on a 10 × 10 grid
 (``fastsim_batch``), all called from one numba loop as the vehicle time loop will. Reports µs per step
-(best of several repeats), the accuracy of the default grid against a converged 200 × 200 FASTSIM on the
-same contacts, and writes a figure of FASTSIM vs Shen–Hedrick–Elkins vs Polach creep curves.
+(best of several repeats), also of the FASTSIM table (``creep_law = "fastsim-table"``), the accuracy of the
+default grid and of the table against a converged 200 × 200 FASTSIM on the same contacts, and writes a
+figure of FASTSIM vs Shen–Hedrick–Elkins vs Polach creep curves.
 Not part of the tests; timings are wall-clock on this machine.
 """
 
@@ -20,6 +21,7 @@ from numba import njit
 
 from wvb.contact.creep import (fastsim, fastsim_batch, fastsim_batch_grid, kalker_batch, kalker_coefficients,
                                kalker_fine_table, kalker_linear, polach, shen_hedrick_elkins)
+from wvb.contact.fastsim_table import SHAPE_AXIS, TABLE_GRID, fastsim_table, fastsim_table_batch
 from wvb.contact.normal import effective_modulus, hertz_batch, hertz_table
 
 E, NU = 2.1e11, 0.28
@@ -39,6 +41,12 @@ def wheels(n: int = 64, seed: int = 1) -> dict:
 def _steps_fastsim(R, a, b, N, cx, cy, spin, mu, G, C11, C22, C23, out):
     for _ in range(R):
         fastsim_batch(a, b, N, cx, cy, spin, mu, G, C11, C22, C23, out)
+
+
+@njit(cache=True)
+def _steps_table(R, tab, nx, ny, g_lo, g_hi, a, b, N, cx, cy, spin, mu, G, C11, C22, C23, out, pos):
+    for _ in range(R):
+        fastsim_table_batch(tab, nx, ny, g_lo, g_hi, a, b, N, cx, cy, spin, mu, G, C11, C22, C23, out, pos)
 
 
 @njit(cache=True)
@@ -117,8 +125,13 @@ def main():
                                             C23, out), a.steps)
     t_all = best_us(lambda R: _steps_contact(R, w["A"], w["B"], w["N"], w["cx"], w["cy"], w["spin"], w["mu"], Es, G,
                                              u_grid, h_coef, s_grid, k_coef, ell, C, out), a.steps)
+    tab = fastsim_table()
+    pos = np.empty((5, n))
+    tab_out = np.empty((n, 3))
+    t_tab = best_us(lambda R: _steps_table(R, tab, *TABLE_GRID, *SHAPE_AXIS, ab, bb, w["N"], w["cx"], w["cy"],
+                                           w["spin"], w["mu"], G, C11, C22, C23, tab_out, pos), a.steps)
     print(f"{n} wheels: fastsim_batch 10x10 {t_fs:.2f} us/step; hertz + kalker + fastsim {t_all:.2f} us/step "
-          f"(target <= 20 us)")
+          f"(target <= 20 us); FASTSIM table {t_tab:.2f} us/step ({t_fs / t_tab:.2f}x faster than 10x10)")
 
     # accuracy of the default grid vs converged FASTSIM (200 x 200) on the same contacts
     ref = np.empty((n, 3))
@@ -132,6 +145,10 @@ def main():
         print(f"  grid {nx:>2}x{nx:<2} vs 200x200: |dF|/|F| max {100 * np.max(dF / Fr):.2f} %, "
               f"mean {100 * np.mean(dF / Fr):.2f} %; |dF|/(mu N) max {100 * np.max(dF / (w['mu'] * w['N'])):.2f} %; "
               f"Mz max |dMz|/max|Mz| {100 * np.max(np.abs(o[:, 2] - ref[:, 2])) / np.max(np.abs(ref[:, 2])):.2f} %")
+    dF = np.hypot(tab_out[:, 0] - ref[:, 0], tab_out[:, 1] - ref[:, 1])
+    print(f"  table (FASTSIM {TABLE_GRID[0]}x{TABLE_GRID[1]}) vs 200x200: |dF|/|F| max "
+          f"{100 * np.max(dF / np.hypot(ref[:, 0], ref[:, 1])):.2f} %, |dF|/(mu N) max "
+          f"{100 * np.max(dF / (w['mu'] * w['N'])):.2f} %")
     sat = np.hypot(ref[:, 0], ref[:, 1]) / (w["mu"] * w["N"])
     print(f"  |F|/(mu N) of the sample contacts: {sat.min():.2f} … {sat.max():.2f}")
     # linear limit at the sample ellipses
