@@ -375,10 +375,8 @@ def contact_scratch(nw, mu, nm):
 
 
 def train_tuple(tr: TrainArrays):
-    """The TrainArrays fields the kernels need, as a tuple of arrays (the nonlinear components' G rows
-    compacted by :func:`kernel.nonlinear_rows`)."""
-    nl_idx, nl_g = K.nonlinear_rows(tr)
-    return (tr.minv, tr.body_dof, tr.body_mass, nl_idx, nl_g, tr.comp_el, tr.comp_axis, tr.comp_law,
+    """The TrainArrays fields the kernels need, as a tuple of arrays."""
+    return (tr.minv, tr.body_dof, tr.body_mass, tr.nl_idx, tr.nl_g, tr.comp_el, tr.comp_axis, tr.comp_law,
             tr.comp_par, tr.comp_tab.astype(np.int64), tr.table if len(tr.table) else np.zeros((2, 2)), tr.comp_state,
             tr.ws_dof, tr.ws_x, tr.ws_r0, tr.comp_nl.astype(np.int64), tr.lin_indptr.astype(np.int64),
             tr.lin_indices.astype(np.int64), tr.lin_K.astype(float), tr.lin_C.astype(float),

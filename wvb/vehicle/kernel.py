@@ -65,8 +65,7 @@ def element_forces(X, Vel, S, Q, Sdot, nl_idx, nl_g, comp_law, comp_par, comp_ta
     """Add suspension forces to Q: the linear components as −(K X + C Ẋ) (dense per-car blocks
     lin_car/TK/TC, CSR indptr, indices, Kd, Cd between cars), the nonlinear ones (``comp_nl``) as −gᵀ f with
     fout[c] = f, where row k of nl_idx, nl_g (n_nl, m) holds the state indices and weights of component
-    comp_nl[k]'s deformation (the nonzeros of its element's G row, padded with weight 0); damper-state rates
-    into Sdot."""
+    comp_nl[k]'s deformation (``TrainArrays.nl_idx``, ``nl_g``); damper-state rates into Sdot."""
     car_linear_forces(X, Vel, Q, lin_car, TK, TC)
     if Kd.shape[0] > 0:
         for r in range(indptr.shape[0] - 1):
@@ -117,23 +116,6 @@ def element_forces(X, Vel, S, Q, Sdot, nl_idx, nl_g, comp_law, comp_par, comp_ta
         fout[c] = f
         for j in range(m):
             Q[nl_idx[ci, j]] -= nl_g[ci, j] * f
-
-
-def nonlinear_rows(tr) -> tuple[np.ndarray, np.ndarray]:
-    """(nl_idx, nl_g) of :func:`element_forces` from TrainArrays: each nonlinear component's nonzero G-row
-    entries, padded to the longest with index 0 and weight 0."""
-    rows = []
-    for c in tr.comp_nl:
-        e, a = tr.comp_el[c], tr.comp_axis[c]
-        keep = (tr.el_idx[e] >= 0) & (tr.el_G[e, a] != 0.0)
-        rows.append((tr.el_idx[e][keep], tr.el_G[e, a][keep]))
-    m = max((len(r[0]) for r in rows), default=1)
-    idx = np.zeros((len(rows), m), np.int64)
-    g = np.zeros((len(rows), m))
-    for k, (i, w) in enumerate(rows):
-        idx[k, :len(i)] = i
-        g[k, :len(w)] = w
-    return idx, g
 
 
 def kernel_table(table: np.ndarray) -> np.ndarray:

@@ -90,6 +90,9 @@ class TrainArrays:
     lin_car: np.ndarray = field(default_factory=lambda: np.zeros((0, 3), np.int64))
     lin_TK: np.ndarray = field(default_factory=lambda: np.zeros((0, 1, 1)))
     lin_TC: np.ndarray = field(default_factory=lambda: np.zeros((0, 1, 1)))
+    # the nonlinear components' G rows compacted to their nonzeros (:func:`nonlinear_rows`)
+    nl_idx: np.ndarray = field(default_factory=lambda: np.zeros((0, 1), np.int64))
+    nl_g: np.ndarray = field(default_factory=lambda: np.zeros((0, 1)))
     lin_indptr: np.ndarray = field(default_factory=lambda: np.zeros(1, int))
     lin_indices: np.ndarray = field(default_factory=lambda: np.zeros(0, int))
     lin_K: np.ndarray = field(default_factory=lambda: np.zeros(0))
@@ -192,7 +195,25 @@ def compile_train(cars: list[VehicleSpec], offset: int = 0, gap: float = 0.0) ->
         car_names=[s.name for s in cars], car_kinds=[s.kind for s in cars], car_mass=car_mass,
         car_front=np.array(car_front), car_length=np.array([s.length for s in cars]), car_dof=car_dof,
         comp_nl=np.array([i for i, c in enumerate(comps) if c[2] != LINEAR], int), **lin)
+    arrays.nl_idx, arrays.nl_g = nonlinear_rows(arrays)
     return arrays
+
+
+def nonlinear_rows(tr: TrainArrays) -> tuple[np.ndarray, np.ndarray]:
+    """(nl_idx, nl_g) (n_nl, m): each nonlinear component's nonzero G-row entries (state index, weight), padded
+    to the longest with index 0 and weight 0, so that the kernel's loops need no test per entry."""
+    rows = []
+    for c in tr.comp_nl:
+        e, a = tr.comp_el[c], tr.comp_axis[c]
+        keep = (tr.el_idx[e] >= 0) & (tr.el_G[e, a] != 0.0)
+        rows.append((tr.el_idx[e][keep], tr.el_G[e, a][keep]))
+    m = max((len(r[0]) for r in rows), default=1)
+    idx = np.zeros((len(rows), m), np.int64)
+    g = np.zeros((len(rows), m))
+    for k, (i, w) in enumerate(rows):
+        idx[k, :len(i)] = i
+        g[k, :len(w)] = w
+    return idx, g
 
 
 def linear_matrices(el_rows, comps, n: int, car_dof: list) -> dict:
