@@ -6,7 +6,7 @@ import scipy.sparse.linalg as spla
 
 from wvb.bridge.fe import Section, assemble, constraint_transform
 from wvb.bridge.library import build_bridge, build_girder_model, modal_body, straight_beam
-from wvb.bridge.modal import hermite
+from wvb.bridge.hermite import shape_functions as hermite
 from wvb.scenario import Damping, load_scenario
 
 SEC = Section(E=3.45e10, G=1.44e10, A=6.5, Iy=8.7, Iz=33.0, J=15.0, mass_per_length=3.0e4,

@@ -13,9 +13,38 @@ A point load (F_y, F_z, M_x) at the same point has the generalized force Q = Φ(
 from __future__ import annotations
 
 from dataclasses import dataclass, field
+from typing import NamedTuple
 
 import numpy as np
 from numba import njit
+
+from wvb.bridge.hermite import shape_functions, shape_slopes
+
+
+class LineKernel(NamedTuple):
+    """A track line as the compiled kernels read it (:meth:`LineShapes.kernel_tuple`).
+
+    elem_x0, elem_len (ne,) float [m]: start x₀ and length L of each girder element, sorted by x₀;
+    elem_a, elem_b (ne,) int64: rows of the element's start and end node in ``shapes``;
+    shapes (nn, 5, n_modes) float: per girder node [v, dv/dx, w, dw/dx, θx] in [m, -, m, -, rad] per unit
+    modal coordinate, the modes contiguous (the kernels' loops over modes vectorize);
+    ey, ez float [m]: lateral and vertical offset of the line from the girder axis (rigid link);
+    joint_left, joint_right (nj,) int64: the two elements that meet at each joint between simply-supported
+    spans (last of one span, first of the next);
+    half_transition float [m]: half the length over which the continuous rail is blended across a joint
+    and onto the approach track (0: the rail follows each girder).
+    """
+
+    elem_x0: np.ndarray
+    elem_len: np.ndarray
+    elem_a: np.ndarray
+    elem_b: np.ndarray
+    shapes: np.ndarray
+    ey: float
+    ez: float
+    joint_left: np.ndarray
+    joint_right: np.ndarray
+    half_transition: float
 
 
 @dataclass
@@ -40,15 +69,15 @@ class LineShapes:
     joints: np.ndarray = field(default_factory=lambda: np.zeros((0, 2), int))
     transition: float = 0.0
 
-    def kernel_tuple(self) -> tuple:
-        """(elem_x0, elem_len, elem_a, elem_b, shapes, e_y, e_z, joint_left, joint_right, half transition)
-        for the compiled kernels: joints (nj, 2) are the element pairs that meet at a span joint; shapes as
-        (nodes, 5, n_modes), the modes contiguous so that the kernels' loops over modes vectorize."""
+    def kernel_tuple(self) -> LineKernel:
+        """The line for the compiled kernels (:class:`LineKernel`): the joints (nj, 2) split into their left
+        and right elements, the shapes as (nodes, 5, n_modes), half the transition length."""
         j = np.asarray(self.joints, np.int64).reshape(-1, 2)
         shapes = np.ascontiguousarray(np.transpose(self.shapes, (0, 2, 1)), dtype=float)
-        return (np.asarray(self.elem_x0, float), np.asarray(self.elem_len, float), self.elem_a.astype(np.int64),
-                self.elem_b.astype(np.int64), shapes, float(self.ey), float(self.ez), np.ascontiguousarray(j[:, 0]),
-                np.ascontiguousarray(j[:, 1]), 0.5 * float(self.transition))
+        return LineKernel(np.asarray(self.elem_x0, float), np.asarray(self.elem_len, float),
+                          self.elem_a.astype(np.int64), self.elem_b.astype(np.int64), shapes, float(self.ey),
+                          float(self.ez), np.ascontiguousarray(j[:, 0]), np.ascontiguousarray(j[:, 1]),
+                          0.5 * float(self.transition))
 
     @property
     def x_range(self) -> tuple[float, float]:
@@ -82,11 +111,6 @@ class LineShapes:
         return np.einsum("kim,ki->m", self.shape_matrix(x), F)
 
 
-def hermite(xi: float, L: float) -> tuple[float, float, float, float]:
-    """Cubic Hermite shape functions of a beam element at ξ = (x − x0)/L ∈ [0, 1]."""
-    return (1 - 3 * xi**2 + 2 * xi**3, L * (xi - 2 * xi**2 + xi**3), 3 * xi**2 - 2 * xi**3, L * (xi**3 - xi**2))
-
-
 @njit(cache=True, inline="always")
 def _mode_shape(shapes, a, b, j, xi, n1, n2, n3, n4, d1, d2, d3, d4, inv_L, ey, ez):
     """Rail (lateral, vertical, roll) shape of mode j and its x-derivative at ξ in the element (a, b)."""
@@ -102,23 +126,20 @@ def _mode_shape(shapes, a, b, j, xi, n1, n2, n3, n4, d1, d2, d3, d4, inv_L, ey, 
 @njit(cache=True, inline="always")  # inlined: a call per wheel would cost more than the work
 def _element_shape(x, e, line, out, dout, w_out, w_d, add):
     """Add (``add``; else store) w_out·(shapes at x within element e, ξ clamped to [0, 1]) to out and
-    w_out·slopes + w_d·shapes to dout — the building block of :func:`rail_shape_slope`."""
-    elem_x0, elem_len, elem_a, elem_b, shapes, ey, ez = line[0], line[1], line[2], line[3], line[4], line[5], line[6]
+    w_out·slopes + w_d·shapes to dout — the building block of :func:`rail_shape_slope`. ``line`` a
+    :class:`LineKernel`; the beam's Hermite shapes of :mod:`wvb.bridge.hermite` (inlined)."""
+    elem_x0, elem_len, shapes, ey, ez = line.elem_x0, line.elem_len, line.shapes, line.ey, line.ez
     L = elem_len[e]
     xi = min(max((x - elem_x0[e]) / L, 0.0), 1.0)
     inside = 1.0 if 0.0 < (x - elem_x0[e]) / L < 1.0 else 0.0  # a clamped end has no slope
-    x2 = xi * xi
-    x3 = x2 * xi
-    n1 = 1.0 - 3.0 * x2 + 2.0 * x3
-    n2 = L * (xi - 2.0 * x2 + x3)
-    n3 = 3.0 * x2 - 2.0 * x3
-    n4 = L * (x3 - x2)
-    d1 = inside * (-6.0 * xi + 6.0 * x2) / L
-    d2 = inside * (1.0 - 4.0 * xi + 3.0 * x2)
-    d3 = inside * (6.0 * xi - 6.0 * x2) / L
-    d4 = inside * (3.0 * x2 - 2.0 * xi)
-    a = elem_a[e]
-    b = elem_b[e]
+    n1, n2, n3, n4 = shape_functions(xi, L)
+    s1, s2, s3, s4 = shape_slopes(xi, L)
+    d1 = inside * s1  # inside is 0 or 1: the same bits as (inside · numerator) / L
+    d2 = inside * s2
+    d3 = inside * s3
+    d4 = inside * s4
+    a = line.elem_a[e]
+    b = line.elem_b[e]
     inv_L = inside / L
     nm = shapes.shape[2]  # modes contiguous in shapes (nodes, 5, n_modes); no views (refcounts)
     if add:  # a blend of two shapes
@@ -146,7 +167,7 @@ def girder_range(line):
     """(x_lo, x_hi) [m]: outside it :func:`rail_shape_slope` is False (rigid track). A caller tests this
     before the call, which costs ~0.1 µs even off the girder (the reference counts of the arrays it unpacks
     from ``line``)."""
-    elem_x0, elem_len, half = line[0], line[1], line[9]
+    elem_x0, elem_len, half = line.elem_x0, line.elem_len, line.half_transition
     ne = elem_x0.shape[0]
     return elem_x0[0] - half, elem_x0[ne - 1] + elem_len[ne - 1] + half
 
@@ -156,12 +177,13 @@ def rail_shape_slope(x, line, out, dout):
     """Fill out (3, n_modes) with the rail (lateral, vertical, roll) shapes at x [m, m, rad per unit modal
     coordinate] and dout with their x-derivatives [1/m]; return False off the girder (rigid track).
 
-    ``line`` = :meth:`LineShapes.kernel_tuple`. Within ``half`` of a joint between simply-supported spans
-    the continuous rail bridges the two girder ends: the shapes of the two spans (each held at its end
-    value beyond the joint) are blended with the smoothstep s = 3ξ² − 2ξ³, so the rail stays C¹; at the
-    abutments the girder end is blended the same way with the rigid approach track (zero).
+    ``line`` = :meth:`LineShapes.kernel_tuple` (a :class:`LineKernel`). Within ``half`` of a joint between
+    simply-supported spans the continuous rail bridges the two girder ends: the shapes of the two spans
+    (each held at its end value beyond the joint) are blended with the smoothstep s = 3ξ² − 2ξ³, so the rail
+    stays C¹; at the abutments the girder end is blended the same way with the rigid approach track (zero).
     """
-    elem_x0, elem_len, joint_l, joint_r, half = line[0], line[1], line[7], line[8], line[9]
+    elem_x0, elem_len, half = line.elem_x0, line.elem_len, line.half_transition
+    joint_l, joint_r = line.joint_left, line.joint_right
     ne = elem_x0.shape[0]
     x_first = elem_x0[0]
     x_last = elem_x0[ne - 1] + elem_len[ne - 1]

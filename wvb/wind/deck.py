@@ -12,6 +12,7 @@ from dataclasses import dataclass
 
 import numpy as np
 
+from wvb.bridge.hermite import shape_functions as hermite_shapes
 from wvb.wind.admittance import filter_admittance
 from wvb.wind.coefficients import DECK_CLASSES
 from wvb.wind.loads import DeckLoadOperator, buffeting_gains, section_loads
@@ -98,7 +99,7 @@ def monitor_fe_map(bridge, monitors) -> np.ndarray:
         e = int(np.clip(np.searchsorted(ls.elem_x0, x, side="right") - 1, 0, len(ls.elem_x0) - 1))
         L = float(ls.elem_len[e])
         xi = min(max((x - ls.elem_x0[e]) / L, 0.0), 1.0)
-        N = [1 - 3 * xi**2 + 2 * xi**3, L * (xi - 2 * xi**2 + xi**3), 3 * xi**2 - 2 * xi**3, L * (xi**3 - xi**2)]
+        N = hermite_shapes(xi, L)
         na, nb_ = int(gn[ls.elem_a[e]]), int(gn[ls.elem_b[e]])
         W = np.zeros((3, fe.n_dof))
         for node, (n1, n2), lin in ((na, (N[0], N[1]), 1 - xi), (nb_, (N[2], N[3]), xi)):

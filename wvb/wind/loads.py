@@ -30,6 +30,7 @@ from dataclasses import dataclass
 
 import numpy as np
 
+from wvb.bridge.hermite import shape_functions_array
 from wvb.wind.coefficients import Coefficients, YawTable
 
 AIR_DENSITY = 1.225  # kg/m³
@@ -141,9 +142,9 @@ def relative_wind_vehicle_loads(U, u, V, table: YawTable, height: float, width: 
 _GAUSS_X, _GAUSS_W = np.polynomial.legendre.leggauss(3)
 
 
-def _hermite(xi, L):
-    return np.stack([1 - 3 * xi**2 + 2 * xi**3, L * (xi - 2 * xi**2 + xi**3), 3 * xi**2 - 2 * xi**3,
-                     L * (xi**3 - xi**2), 1 - xi, xi])
+def _element_shapes(xi, L):
+    """(6, len(ξ)): the Hermite N1…N4 (:mod:`wvb.bridge.hermite`) and the linear 1 − ξ, ξ at ξ [-]."""
+    return np.concatenate([shape_functions_array(xi, L), np.stack([1 - xi, xi])])
 
 
 def _interp_weights(x_pts: np.ndarray, x) -> tuple[np.ndarray, np.ndarray, np.ndarray]:
@@ -194,7 +195,7 @@ class DeckLoadOperator:
             mid, half = 0.5 * (brk[1:] + brk[:-1]), 0.5 * (brk[1:] - brk[:-1])
             xg = (mid[:, None] + half[:, None] * _GAUSS_X[None, :]).ravel()
             wg = (half[:, None] * _GAUSS_W[None, :]).ravel()
-            N = _hermite((xg - x0) / L, L)  # (6, ng)
+            N = _element_shapes((xg - x0) / L, L)  # (6, ng)
             i0, i1, t = _interp_weights(xp, xg)
             for r in range(6):
                 np.add.at(T[e, r], i0, N[r] * wg * (1 - t))
