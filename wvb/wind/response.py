@@ -6,7 +6,8 @@
   constrained DOFs (K_r = Tᵀ K T, M_r = Tᵀ M T, F_r = Tᵀ F), with the damping C_r = M_r Φ diag(2ζω) Φᵀ M_r
   built from *all* modes of (K_r, M_r) and the same damping ratio per mode as the modal model, so that the
   two differ only by the modes the modal model leaves out.
-- Both integrate with Newmark's average acceleration (β = ¼, γ = ½; Newmark 1959) in compiled kernels.
+- Both integrate with Newmark's average acceleration (β = ¼, γ = ½; Newmark 1959) in compiled kernels,
+  by the one Newmark step of :mod:`wvb.solver.integrators` (acceleration form).
 - Frequency domain (independent check of the buffeting response; Davenport 1962, Scanlan 1978):
   S_Q(n) = G_u S_uu(n) G_uᵀ + G_w S_ww(n) G_wᵀ, S_uu,jk = χ_j χ_k √(S_j S_k) coh_jk; each output
   y = φ_y q has S_y(n) = h(n) S_Q(n) h(n)ᴴ with h_m = φ_ym H_m(n), H_m = 1/(ω_m² − ω² + 2iζ_mω_mω),
@@ -22,37 +23,40 @@ import scipy.fft as sfft
 import scipy.linalg as sla
 from numba import njit
 
-BETA, GAMMA = 0.25, 0.5
-
-
-@njit(cache=True)
-def _newmark_constants(dt):
-    """The integration constants a0 … a7 of Newmark-β (Bathe, *Finite Element Procedures*, §9.2.4)."""
-    return (1.0 / (BETA * dt * dt), GAMMA / (BETA * dt), 1.0 / (BETA * dt), 1.0 / (2.0 * BETA) - 1.0,
-            GAMMA / BETA - 1.0, 0.5 * dt * (GAMMA / BETA - 2.0), dt * (1.0 - GAMMA), GAMMA * dt)
+from wvb.solver.integrators import (NEWMARK_BETA, NEWMARK_GAMMA, newmark_correct, newmark_predict,
+                                    newmark_sdof_acceleration)
 
 
 @njit(cache=True)
 def _modal_newmark(omega, zeta, Q, dt, q0, v0, out):
-    """Newmark (average acceleration) for decoupled unit-mass modes; out (nm, nt) gets q [-]."""
+    """Newmark (average acceleration) for decoupled unit-mass modes; out (nm, nt) gets q [-].
+
+    The one Newmark step of :mod:`wvb.solver.integrators`: predictors, the end-of-step acceleration of each
+    oscillator q̈ + 2ζω q̇ + ω² q = Q in closed form, correctors.
+    """
     nm, nt = Q.shape
-    a0, a1, a2, a3, a4, a5, a6, a7 = _newmark_constants(dt)
+    beta, gamma = NEWMARK_BETA, NEWMARK_GAMMA
+    k = np.empty(nm)
+    c = np.empty(nm)
+    X = np.empty(nm)
+    V = np.empty(nm)
+    A = np.empty(nm)
+    Xp = np.empty(nm)
+    Vp = np.empty(nm)
     for m in range(nm):
-        k = omega[m] * omega[m]
-        c = 2.0 * zeta[m] * omega[m]
-        keff = k + a0 + a1 * c
-        u = q0[m]
-        v = v0[m]
-        a = Q[m, 0] - c * v - k * u
-        out[m, 0] = u
-        for i in range(1, nt):
-            r = Q[m, i] + (a0 * u + a2 * v + a3 * a) + c * (a1 * u + a4 * v + a5 * a)
-            un = r / keff
-            an = a0 * (un - u) - a2 * v - a3 * a
-            v = v + a6 * a + a7 * an
-            u = un
-            a = an
-            out[m, i] = u
+        k[m] = omega[m] * omega[m]
+        c[m] = 2.0 * zeta[m] * omega[m]
+        X[m] = q0[m]
+        V[m] = v0[m]
+        A[m] = Q[m, 0] - c[m] * V[m] - k[m] * X[m]
+        out[m, 0] = X[m]
+    for i in range(1, nt):
+        newmark_predict(X, V, A, dt, beta, gamma, Xp, Vp, 0, nm)
+        for m in range(nm):
+            A[m] = newmark_sdof_acceleration(Q[m, i], k[m], c[m], Xp[m], Vp[m], dt, beta, gamma)
+        newmark_correct(Xp, Vp, A, dt, beta, gamma, X, V, 0, nm)
+        for m in range(nm):
+            out[m, i] = X[m]
 
 
 def modal_time_response(omega, zeta, Q, dt: float, q0=None, v0=None) -> np.ndarray:
@@ -70,15 +74,17 @@ def modal_time_response(omega, zeta, Q, dt: float, q0=None, v0=None) -> np.ndarr
 
 
 @njit(cache=True)
-def _dense_newmark(P1, P2, P3, Ru, Minv_K, Minv_B, q, dt, u0, out):
-    """Newmark on dense constrained matrices, written through precomputed products (see fe_time_response).
+def _dense_newmark(PK, PC, PB, Ru, Minv_K, Minv_B, q, dt, u0, out):
+    """Newmark on dense constrained matrices in acceleration form (see :func:`fe_time_response`).
 
-    P1 = K_eff⁻¹ M, P2 = K_eff⁻¹ C, P3 = K_eff⁻¹ B; Minv_K, Minv_B give the initial acceleration (at rest);
-    q (nl, nt) load amplitudes, F = B q; Ru (n_out, n) output map; out (n_out, nt).
+    PK = M_eff⁻¹ K, PC = M_eff⁻¹ C, PB = M_eff⁻¹ B with M_eff = M + γh C + βh² K, so that the end-of-step
+    acceleration is a₊ = PB q − PC ṽ − PK x̃ from the predictors x̃, ṽ (:mod:`wvb.solver.integrators`);
+    Minv_K, Minv_B give the initial acceleration (at rest); q (nl, nt) load amplitudes, F = B q; Ru
+    (n_out, n) output map; out (n_out, nt).
     """
-    n = P1.shape[0]
+    n = PK.shape[0]
     nl, nt = q.shape
-    a0, a1, a2, a3, a4, a5, a6, a7 = _newmark_constants(dt)
+    beta, gamma = NEWMARK_BETA, NEWMARK_GAMMA
     u = u0.copy()
     v = np.zeros(n)
     a = np.zeros(n)
@@ -89,26 +95,19 @@ def _dense_newmark(P1, P2, P3, Ru, Minv_K, Minv_B, q, dt, u0, out):
         for j in range(nl):
             s += Minv_B[r, j] * q[j, 0]
         a[r] = s
-    x1 = np.empty(n)
-    x2 = np.empty(n)
-    un = np.empty(n)
+    up = np.empty(n)
+    vp = np.empty(n)
     for i in range(nt):
         if i > 0:
-            for r in range(n):
-                x1[r] = a0 * u[r] + a2 * v[r] + a3 * a[r]
-                x2[r] = a1 * u[r] + a4 * v[r] + a5 * a[r]
+            newmark_predict(u, v, a, dt, beta, gamma, up, vp, 0, n)
             for r in range(n):
                 s = 0.0
-                for c in range(n):
-                    s += P1[r, c] * x1[c] + P2[r, c] * x2[c]
                 for j in range(nl):
-                    s += P3[r, j] * q[j, i]
-                un[r] = s
-            for r in range(n):
-                an = a0 * (un[r] - u[r]) - a2 * v[r] - a3 * a[r]
-                v[r] = v[r] + a6 * a[r] + a7 * an
-                a[r] = an
-                u[r] = un[r]
+                    s += PB[r, j] * q[j, i]
+                for c in range(n):
+                    s -= PC[r, c] * vp[c] + PK[r, c] * up[c]
+                a[r] = s
+            newmark_correct(up, vp, a, dt, beta, gamma, u, v, 0, n)
         for o in range(Ru.shape[0]):
             s = 0.0
             for c in range(n):
@@ -135,25 +134,27 @@ def fe_time_response(K, M, C, B, q, dt: float, Ru, u0=None) -> np.ndarray:
 
     K, M, C (n, n) [N/m, kg, N s/m]; B (n, nl) load shapes, q (nl, nt) their amplitudes; dt [s]; Ru
     (n_out, n) output map. Starts at rest in the static equilibrium u0 = K⁻¹ B q[:, 0] (default).
+
+    Acceleration form (:mod:`wvb.solver.integrators`): the effective mass M_eff = M + γh C + βh² K is
+    factored once (Cholesky) and M_eff⁻¹ K, M_eff⁻¹ C, M_eff⁻¹ B are precomputed, so that each step is
+    a₊ = M_eff⁻¹ (B q − C ṽ − K x̃) by matrix–vector products only.
     """
     Kd = K.toarray() if hasattr(K, "toarray") else np.asarray(K, float)
     Md = M.toarray() if hasattr(M, "toarray") else np.asarray(M, float)
     Cd = np.asarray(C, float)
     B = np.asarray(B, float)
     q = np.ascontiguousarray(q, float)
-    a0 = 1.0 / (BETA * dt * dt)
-    a1 = GAMMA / (BETA * dt)
-    cf = sla.cho_factor(Kd + a0 * Md + a1 * Cd)
-    P1 = sla.cho_solve(cf, Md)
-    P2 = sla.cho_solve(cf, Cd)
-    P3 = sla.cho_solve(cf, B)
+    cf = sla.cho_factor(Md + NEWMARK_GAMMA * dt * Cd + NEWMARK_BETA * dt * dt * Kd)
+    PK = sla.cho_solve(cf, Kd)
+    PC = sla.cho_solve(cf, Cd)
+    PB = sla.cho_solve(cf, B)
     cm = sla.cho_factor(Md)
     if u0 is None:
         u0 = sla.solve(Kd, B @ q[:, 0], assume_a="pos")
     Minv_K, Minv_B = sla.cho_solve(cm, Kd), sla.cho_solve(cm, B)
     Ru = np.ascontiguousarray(Ru, float)
     out = np.empty((Ru.shape[0], q.shape[1]))
-    _dense_newmark(np.ascontiguousarray(P1), np.ascontiguousarray(P2), np.ascontiguousarray(P3), Ru,
+    _dense_newmark(np.ascontiguousarray(PK), np.ascontiguousarray(PC), np.ascontiguousarray(PB), Ru,
                    np.ascontiguousarray(Minv_K), np.ascontiguousarray(Minv_B), q, float(dt),
                    np.asarray(u0, float), out)
     return out
