@@ -81,3 +81,15 @@ def test_a_scenario_without_wind_is_refused(tmp_path, capsys):
     assert main(["wind", "simulate", "vehicle-bridge", "--out", str(out)]) == 2
     assert capsys.readouterr().err.startswith("error: wind: scenario 'vehicle-bridge' has no [wind] table")
     assert not out.exists()
+
+
+def test_a_user_file_named_case_study_without_wind_is_refused(tmp_path, capsys):
+    """No wind by the scenario's name: a user's 'case-study' with its [wind] table taken out has no wind."""
+    src = tmp_path / "case-study.toml"
+    src.write_text(_without_wind(builtin_text("case-study")))
+    assert 'name = "case-study"' in src.read_text() and "[wind" not in src.read_text()
+    out = tmp_path / "w.nc"
+    assert main(["wind", "simulate", str(src), "--out", str(out)]) == 2
+    err = capsys.readouterr().err
+    assert err.startswith("error: wind: scenario 'case-study' has no [wind] table") and err.count("\n") == 1
+    assert not out.exists() and not list(tmp_path.glob(".w.nc*"))

@@ -5,7 +5,8 @@ import numpy as np
 from wvb.bridge.library import build_bridge, default_monitors
 from wvb.wind.deck import (deck_load_records, deck_point_loads, deck_wind_model, fe_deck_response,
                            modal_deck_response, monitor_fe_map, monitor_shapes)
-from wvb.wind.spec import load_scenario_with_wind, simulate_scenario_field, wind_setup
+from wvb.wind.cli import load_scenario_with_wind
+from wvb.wind.spec import simulate_scenario_field, wind_setup
 
 
 def setup():

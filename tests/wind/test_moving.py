@@ -40,7 +40,8 @@ def test_car_wind_loads_use_the_side_and_the_car_at_rest_sees_the_point_record()
     from wvb.wind.coefficients import TABLE2
     from wvb.wind.loads import vehicle_loads
     from wvb.wind.moving import car_wind_loads
-    from wvb.wind.spec import load_scenario_with_wind, wind_setup
+    from wvb.wind.cli import load_scenario_with_wind
+    from wvb.wind.spec import wind_setup
 
     sc, w = load_scenario_with_wind("wind-vehicle")
     setup = wind_setup(sc, w)
@@ -54,7 +55,8 @@ def test_car_wind_loads_use_the_side_and_the_car_at_rest_sees_the_point_record()
 
 def test_averaging_points_average_the_wind_over_the_car_length():
     from wvb.wind.moving import car_wind_loads
-    from wvb.wind.spec import load_scenario_with_wind, wind_setup
+    from wvb.wind.cli import load_scenario_with_wind
+    from wvb.wind.spec import wind_setup
 
     sc, w = load_scenario_with_wind("wind-vehicle")
     x = np.arange(0.0, 101.0, 5.0)

@@ -1,13 +1,13 @@
-"""The [wind] table: defaults of the built-in scenarios, points and speeds, bad input."""
+"""The [wind] table: the built-in scenarios' tables, points and speeds, bad input."""
 
 import numpy as np
 import pytest
 
-from wvb.scenario import builtin_text
+from wvb.scenario import builtin_text, load_scenario
 from wvb.schema import ScenarioError
+from wvb.wind.cli import load_scenario_with_wind
 from wvb.wind.profiles import KARMAN
-from wvb.wind.spec import (built_in_default_for, load_scenario_with_wind, parse_wind,
-                           simulate_scenario_field, wind_setup)
+from wvb.wind.spec import parse_wind, require_wind, simulate_scenario_field, wind_setup
 
 
 def test_wind_bridge_default_is_the_paper_section_4_2():
@@ -31,7 +31,21 @@ def test_case_study_tracks_at_car_body_height():
     # log law above the deck, and the tracks cover the approach and the train on both sides of the bridge
     assert s.mean_speed[ww][0] == pytest.approx(20.0 * np.log(12.9 / 0.05) / np.log(9.0 / 0.05))
     assert s.points[ww, 0].min() <= -210.0 and s.points[ww, 0].max() >= 55.6 + 190.0
-    assert built_in_default_for("vehicle-bridge") is None
+    assert load_scenario("vehicle-bridge").wind is None
+
+
+def test_no_wind_is_picked_by_the_scenario_name(tmp_path):
+    """A user's file named like a built-in scenario gets no wind from that name: only its own [wind]."""
+    from tests.wind.test_cli import _without_wind
+
+    p = tmp_path / "mine.toml"
+    p.write_text(_without_wind(builtin_text("case-study")))
+    sc = load_scenario(str(p))
+    assert sc.name == "case-study" and sc.wind is None
+    with pytest.raises(ScenarioError, match=r"^wind: scenario 'case-study' has no \[wind\] table"):
+        require_wind(sc)
+    with pytest.raises(ScenarioError, match=r"^wind: scenario 'case-study' has no \[wind\] table"):
+        wind_setup(sc)
 
 
 def test_turbulence_intensity_sets_the_friction_velocity():

@@ -23,7 +23,8 @@ from wvb.bridge import sections as secmod
 from wvb.bridge.fe import DOF_NAMES, FEModel, Section, assemble, constraint_transform
 from wvb.bridge.modal import LineShapes, ModalBridge
 from wvb.bridge.reduction import eigen_modes, guyan_reduce, rayleigh_coefficients, rayleigh_damping_ratios
-from wvb.scenario import GirderBridge, Material, ScenarioError
+from wvb.bridge.spec import GirderBridge, Material
+from wvb.schema import ScenarioError
 
 
 @dataclass

@@ -14,8 +14,8 @@ margin = 20.0                  # m, extra track at each end of the default range
 ```
 
 The random phases come from the scenario's top-level ``seed`` (``numpy.random.default_rng(seed)``).
-``Scenario`` has no ``track`` field yet: :func:`track_spec_of` returns the scenario's table if it has one,
-otherwise the default (German low-disturbance, 1–120 m).
+:func:`track_spec_of` returns the scenario's table if it has one, otherwise the default (German
+low-disturbance, 1–120 m).
 """
 
 from __future__ import annotations
@@ -25,7 +25,7 @@ from typing import Literal
 
 from pydantic import ValidationError, model_validator
 
-from wvb.schema import F, FieldProblem, ScenarioError, Strict
+from wvb.schema import F, FieldProblem, ScenarioError, Strict, format_validation_error
 
 SPECTRUM_NAMES = ("german-low", "german-high", "chinese-ballastless", "none", "csv")
 
@@ -87,8 +87,6 @@ class TrackSpec(Strict):
 
 def parse_track_spec(data: dict | None) -> TrackSpec:
     """Validate a ``[track]`` table (dict); bad values raise a one-line ScenarioError naming ``track.<field>``."""
-    from wvb.scenario import format_validation_error
-
     try:
         return TrackSpec.model_validate(data or {})
     except ValidationError as exc:

@@ -21,9 +21,11 @@ SEPARATIONS = (2.0, 4.0, 10.0, 20.0)
 
 @lru_cache(maxsize=1)
 def _fields():
-    from wvb.wind.spec import load_scenario_with_wind, simulate_scenario_field, wind_setup
+    from wvb.scenario import load_scenario
+    from wvb.wind.spec import require_wind, simulate_scenario_field, wind_setup
 
-    sc, w = load_scenario_with_wind("wind-bridge")
+    sc = load_scenario("wind-bridge")
+    w = require_wind(sc)
     setup = wind_setup(sc, w)
     fields = [simulate_scenario_field(sc, w, DURATION, seed, DT) for seed in SEEDS]
     return setup, fields
@@ -165,9 +167,11 @@ def wind_variance_gaussian() -> list[Check]:
 def _wind_bridge():
     from wvb.bridge.library import build_bridge, default_monitors
     from wvb.wind.deck import deck_wind_model
-    from wvb.wind.spec import load_scenario_with_wind, wind_setup
+    from wvb.scenario import load_scenario
+    from wvb.wind.spec import require_wind, wind_setup
 
-    sc, w = load_scenario_with_wind("wind-bridge")
+    sc = load_scenario("wind-bridge")
+    w = require_wind(sc)
     bridge = build_bridge(sc.bridge)
     return sc, w, bridge, default_monitors(sc.bridge), deck_wind_model(wind_setup(sc, w), bridge)
 

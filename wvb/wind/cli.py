@@ -45,6 +45,16 @@ def register(subparsers) -> None:
     p.set_defaults(handler=lambda args: (p.print_help(), 0)[1])
 
 
+def load_scenario_with_wind(source: str):
+    """(Scenario, its [wind] table) from a TOML path or a built-in name, for the ``wvb wind`` commands; a
+    scenario without a ``[wind]`` table is refused (one-line :class:`ScenarioError`, whatever its name)."""
+    from wvb.scenario import load_scenario
+    from wvb.wind.spec import require_wind
+
+    sc = load_scenario(source)
+    return sc, require_wind(sc)
+
+
 def _nc_path(out: str | None, default: str) -> Path:
     path = Path(out) if out else Path(default)
     if path.suffix not in (".nc", ".nc4"):
@@ -59,7 +69,7 @@ def _positive(name: str, value, unit: str):
 
 def cmd_simulate(args) -> int:
     from wvb.results import write_netcdf
-    from wvb.wind.spec import load_scenario_with_wind, simulate_scenario_field
+    from wvb.wind.spec import simulate_scenario_field
 
     out = _nc_path(args.out, "wind.nc")
     _positive("--duration", args.duration, "s")
@@ -76,7 +86,7 @@ def cmd_simulate(args) -> int:
 
 def cmd_check(args) -> int:
     from wvb.wind.figures import field_check_metrics, plot_field_check
-    from wvb.wind.spec import load_scenario_with_wind, simulate_scenario_field, wind_setup
+    from wvb.wind.spec import simulate_scenario_field, wind_setup
 
     _positive("--duration", args.duration, "s")
     path = Path(args.out) if args.out else None
@@ -104,7 +114,7 @@ def cmd_response(args) -> int:
     from wvb.results import write_netcdf
     from wvb.wind.deck import (deck_load_records, deck_wind_model, fe_deck_response, modal_deck_response,
                                response_dataset)
-    from wvb.wind.spec import load_scenario_with_wind, simulate_scenario_field, wind_setup
+    from wvb.wind.spec import simulate_scenario_field, wind_setup
 
     _positive("--duration", args.duration, "s")
     sc, w = load_scenario_with_wind(args.scenario)

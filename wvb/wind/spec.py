@@ -1,4 +1,4 @@
-"""The ``[wind]`` scenario table: pydantic models, built-in defaults, and the wind set-up of a scenario.
+"""The ``[wind]`` scenario table: pydantic models, and the wind set-up of a scenario.
 
 Heights: the spectra and the profile need heights above ground, which the bridge model (girder axis at
 z = 0) does not have. ``deck_height`` [m] is the height of the girder axis above ground; by default the
@@ -10,18 +10,16 @@ points are at ``deck_height + rail height + tracks.carbody_height``.
 other heights. Friction velocity: ``friction_velocity`` if given, else from ``turbulence_intensity_u``
 (u* = I_u U / √β_u), else the log law u* = κ U / ln(deck_height / roughness_length).
 
-Until :class:`wvb.scenario.Scenario` has a ``wind`` field, :func:`wind_spec_of` falls back to the
-defaults of the built-in scenarios (:func:`built_in_default_for`) and :func:`load_scenario_with_wind`
-reads a ``[wind]`` table from a scenario file itself.
+A scenario has wind only if its file has a ``[wind]`` table (the built-in scenarios that need wind have
+theirs): nothing is picked by the scenario's name. :func:`require_wind` refuses a scenario without one
+with a one-line :class:`ScenarioError`.
 """
 
 from __future__ import annotations
 
 import difflib
 import math
-import tomllib
 from dataclasses import dataclass, field
-from pathlib import Path
 from typing import Literal
 
 import numpy as np
@@ -222,55 +220,22 @@ def sampling_problem(duration: float, dt: float, band) -> tuple[str, str] | None
     return None
 
 
-# ------------------------------------------------------------------------------------------- defaults
-
-
-def built_in_default_for(name: str) -> Wind | None:
-    """The wind of a built-in scenario (see the TOML snippets in the wind issue note); None: no wind."""
-    if name == "wind-bridge":  # paper §4.2: 21 points at 2 m on the middle 42 m span, fluctuating drag
-        return Wind(mean_speed=20.0, deck=DeckWind(x_start=43.0, x_end=83.0, spacing=2.0, loaded=[42.0, 84.0],
-                                                   loads=["drag"]))
-    if name == "case-study":  # paper §5: U = 20 m/s, the whole deck and both tracks; 7 m piers + ~2 m
-        return Wind(mean_speed=20.0, deck_height=9.0, tracks=TrackWind(lines=["windward", "leeward"]))
-    if name == "wind-vehicle":  # paper §4.1: the car on the windward track in the same wind
-        return Wind(mean_speed=20.0, tracks=TrackWind(lines=["windward"]))
-    return None
+# ------------------------------------------------------------------------------------------- tables
 
 
 def wind_spec_of(sc) -> Wind | None:
-    """The scenario's [wind] table, or the built-in default for its name (None: no wind)."""
-    return getattr(sc, "wind", None) or built_in_default_for(sc.name)
+    """The scenario's ``[wind]`` table (None: no wind)."""
+    return getattr(sc, "wind", None)
 
 
-def load_scenario_with_wind(source: str | Path):
-    """(Scenario, Wind | None) from a TOML path or built-in name; a ``[wind]`` table is read here while
-    the Scenario model has no ``wind`` field. Errors are one-line :class:`ScenarioError`s."""
-    from wvb import scenario as scmod
-
-    if "wind" in scmod.Scenario.model_fields:
-        sc = scmod.load_scenario(source)
-        return sc, wind_spec_of(sc)
-    p = Path(source)
-    if p.suffix == ".toml" or p.exists():
-        if not p.is_file():
-            raise ScenarioError(f"scenario: file '{p}' not found; expected a TOML file or a built-in name")
-        text, base, label = p.read_text(), p.resolve().parent, str(p)
-    else:
-        text, base, label = scmod.builtin_text(str(source)), Path("."), str(source)
-    try:
-        data = tomllib.loads(text)
-    except tomllib.TOMLDecodeError as exc:
-        raise ScenarioError(f"{label}: TOML syntax error: {exc}") from None
-    wind_data = data.pop("wind", None)
-    try:
-        sc = scmod.Scenario.model_validate(data)
-    except ValidationError as exc:
-        raise ScenarioError(scmod.format_validation_error(exc, data)) from None
-    sc._text = text
-    sc._base_dir = Path(base)
-    if wind_data is None:
-        return sc, built_in_default_for(sc.name)
-    return sc, parse_wind(wind_data)
+def require_wind(sc) -> Wind:
+    """The scenario's ``[wind]`` table; a one-line :class:`ScenarioError` naming the missing table if it has
+    none (whatever the scenario's name)."""
+    w = wind_spec_of(sc)
+    if w is None:
+        raise ScenarioError(f"wind: scenario '{sc.name}' has no [wind] table; add one (see the wind-bridge "
+                            f"scenario for an example)")
+    return w
 
 
 def parse_wind(data: dict) -> Wind:
@@ -425,10 +390,7 @@ def _train_length(sc) -> float:
 
 def wind_setup(sc, w: Wind | None = None) -> WindSetup:
     """Resolve the scenario's wind against its bridge and train (points, speeds, spectra, u*)."""
-    w = w if w is not None else wind_spec_of(sc)
-    if w is None:
-        raise ScenarioError(f"wind: scenario '{sc.name}' has no [wind] table; add one (see the wind-bridge "
-                            f"scenario for an example)")
+    w = w if w is not None else require_wind(sc)
     x0, x1 = _bridge_range(sc.bridge)
     zd = w.deck_height if w.deck_height is not None else default_deck_height(sc.bridge)
     d = w.deck

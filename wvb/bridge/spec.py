@@ -1,0 +1,195 @@
+"""Scenario models of the ``[bridge]`` table: a girder bridge described by its spans, section, bearings and
+piers (``type = "girder"``), or an external model given as matrices (``type = "matrices"``).
+
+Every field is SI (m, kg, s, N, Pa, rad) and carries its unit (:func:`wvb.schema.F`); ``wvb.scenario``
+assembles these models into the :class:`~wvb.scenario.Scenario` (and re-exports them). The builders
+(:mod:`wvb.bridge.library`, :mod:`wvb.bridge.io`) read them.
+"""
+
+from __future__ import annotations
+
+import math
+from typing import Annotated, Literal, Union
+
+from pydantic import Field, model_validator
+
+from wvb.schema import F, FieldProblem, Strict
+
+
+class Material(Strict):
+    E: float = F(..., "Pa", gt=0, description="Young's modulus")
+    poisson: float = F(0.2, "-", ge=0, lt=0.5, description="Poisson's ratio (G = E / 2(1+ν))")
+    density: float = F(2600.0, "kg/m^3", gt=0)
+
+
+class BoxSection(Strict):
+    """Single-cell box girder from its outline (see wvb.bridge.sections.box_girder_section)."""
+
+    type: Literal["box"] = "box"
+    height: float = F(..., "m", gt=0)
+    top_width: float = F(..., "m", gt=0)
+    bottom_width: float = F(..., "m", gt=0)
+    top_slab: float = F(..., "m", gt=0)
+    bottom_slab: float = F(..., "m", gt=0)
+    web: float = F(..., "m", gt=0)
+    web_top_spacing: float | None = F(None, "m", gt=0)
+    cantilever_thickness: float | None = F(None, "m", gt=0)
+
+
+class RectangularSection(Strict):
+    """Solid rectangle: ``width`` along the member's local y, ``depth`` along local z."""
+
+    type: Literal["rectangular"] = "rectangular"
+    width: float = F(..., "m", gt=0)
+    depth: float = F(..., "m", gt=0)
+
+
+class GeneralSection(Strict):
+    type: Literal["general"] = "general"
+    A: float = F(..., "m^2", gt=0)
+    Iy: float = F(..., "m^4", gt=0)
+    Iz: float = F(..., "m^4", gt=0)
+    J: float = F(..., "m^4", gt=0)
+    mass_per_length: float | None = F(None, "kg/m", gt=0, description="default density·A")
+    polar_mass_per_length: float | None = F(None, "kg m^2/m", gt=0)
+    Ay: float = F(0.0, "m^2", ge=0)
+    Az: float = F(0.0, "m^2", ge=0)
+
+
+SectionSpec = Annotated[Union[BoxSection, RectangularSection, GeneralSection], Field(discriminator="type")]
+
+
+class TrackLine(Strict):
+    name: str = F(..., "-", min_length=1)
+    y: float = F(..., "m", description="lateral offset of the track centre from the girder axis")
+    height: float = F(0.0, "m", description="rail level above the girder axis")
+
+
+class Bearings(Strict):
+    stiffness: list[float] = F([5e9, 5e9, 5e9, 4e10, 0.0, 0.0], "N/m, N m/rad", min_length=6, max_length=6,
+                               description="kx, ky, kz, krx, kry, krz of one bearing line (global axes)")
+    offset: float | None = F(None, "m", ge=0, description="bearing level below the girder axis "
+                                                          "(default: the girder's centroid height)")
+    per_support: list[list[float]] | None = F(None, "N/m, N m/rad", description="one six-component stiffness "
+                                              "per support line (overrides `stiffness`), from x = 0")
+
+    @model_validator(mode="after")
+    def _nonneg(self):
+        for i, k in enumerate(self.stiffness):
+            if not (k >= 0) or not math.isfinite(k):
+                raise FieldProblem(f"stiffness[{i}]", f"must be >= 0 N/m (N m/rad), got {k}")
+        if self.stiffness[2] <= 0:
+            raise FieldProblem("stiffness[2]", f"vertical bearing stiffness must be > 0 N/m, got {self.stiffness[2]}")
+        for s, row in enumerate(self.per_support or []):
+            if len(row) != 6:
+                raise FieldProblem(f"per_support[{s}]", f"must have 6 components (kx, ky, kz, krx, kry, krz), "
+                                                        f"got {len(row)}")
+            for i, k in enumerate(row):
+                if not (k >= 0) or not math.isfinite(k) or (i == 2 and k <= 0):
+                    raise FieldProblem(f"per_support[{s}][{i}]", f"must be {'>' if i == 2 else '>='} 0 N/m "
+                                                                 f"(N m/rad), got {k}")
+        return self
+
+
+class Piers(Strict):
+    height: float = F(..., "m", gt=0)
+    section: SectionSpec = F(RectangularSection(width=6.0, depth=2.5), "-",
+                             description="width = lateral, depth = longitudinal")
+    material: Material = F(Material(E=3.25e10), "-")
+    elements: int = F(4, "-", ge=1)
+
+
+class Damping(Strict):
+    ratio: float = F(0.02, "-", ge=0, lt=1, description="modal damping ratio of every mode")
+    ratios: list[Annotated[float, Field(ge=0, lt=1)]] | None = F(None, "-", description="per-mode ratios")
+    rayleigh_frequencies: list[Annotated[float, Field(gt=0)]] | None = F(
+        None, "Hz", min_length=2, max_length=2, description="Rayleigh damping with `ratio` at these two frequencies")
+
+    @model_validator(mode="after")
+    def _distinct(self):
+        rf = self.rayleigh_frequencies
+        if rf is not None and abs(rf[0] - rf[1]) <= 1e-6 * max(rf):
+            raise FieldProblem("rayleigh_frequencies", f"must be two different frequencies in Hz, got {rf}")
+        return self
+
+
+class Modes(Strict):
+    count: int = F(30, "-", ge=1)
+    reduction: Literal["none", "guyan"] = F("none", "-")
+    masters: list[Literal["ux", "uy", "uz", "rx", "ry", "rz"]] = F(["ux", "uy", "uz", "rx"], "-",
+                                                                   min_length=1)
+
+
+class Monitor(Strict):
+    name: str = F(..., "-")
+    x: float = F(..., "m")
+    line: str = F("deck", "-")
+
+
+class GirderBridge(Strict):
+    """A straight girder on bearings over one or more spans, optionally on piers."""
+
+    type: Literal["girder"] = "girder"
+    spans: list[Annotated[float, Field(gt=0)]] = F(..., "m", min_length=1)
+    continuous: bool = False
+    elements_per_span: int = F(20, "-", ge=2)
+    material: Material
+    section: SectionSpec
+    secondary_dead_load: float = F(0.0, "kg/m", ge=0, description="ballast, track, parapets, … per length")
+    sdl_gyration_radius: float = F(0.0, "m", ge=0, description="radius of gyration of the secondary dead load")
+    mass_model: Literal["consistent", "lumped"] = "consistent"
+    shear_deformation: bool = False
+    rail_transition: float = F(3.0, "m", ge=0, description="length over which the continuous rail bridges the "
+                               "step between girder ends, and between the abutments and the approach track "
+                               "(about π/β of the rail on its fastenings); 0 = rails follow each girder")
+    track_lines: list[TrackLine] = F(..., "-", min_length=1)
+    bearings: Bearings = Bearings()
+    piers: Piers | None = None
+    damping: Damping = Damping()
+    modes: Modes = Modes()
+    monitors: list[Monitor] | None = None
+
+    @property
+    def length(self) -> float:
+        return float(sum(self.spans))
+
+    @model_validator(mode="after")
+    def _names_and_monitors(self):
+        _unique(self.track_lines, "track_lines")
+        _unique(self.monitors or [], "monitors")
+        for i, m in enumerate(self.monitors or []):
+            if not 0.0 <= m.x <= self.length:
+                raise FieldProblem(f"monitors[{i}].x", f"must lie on the girder, 0 <= x <= {self.length:g} m, got {m.x}")
+        return self
+
+
+def _unique(items, field: str) -> None:
+    """Names in a list of tables must differ (raises FieldProblem)."""
+    seen = set()
+    for i, it in enumerate(items):
+        if it.name in seen:
+            raise FieldProblem(f"{field}[{i}].name", f"duplicate name '{it.name}'; names must be unique")
+        seen.add(it.name)
+
+
+class MatrixTrackLine(Strict):
+    name: str = F(..., "-", min_length=1)
+    nodes: list[int] = F(..., "-", min_length=2, description="girder node ids in order along x")
+    y: float = F(0.0, "m")
+    height: float = F(0.0, "m")
+
+
+class MatrixBridge(Strict):
+    """An external model given as mass and stiffness matrices with a node/DOF map."""
+
+    type: Literal["matrices"] = "matrices"
+    stiffness: str = F(..., "-", description="Matrix Market (.mtx) or Harwell-Boeing (.hb/.rb) file")
+    mass: str = F(..., "-")
+    dof_map: str = F(..., "-", description="CSV or JSON: node, x, y, z, dof_ux … dof_rz (-1 = absent)")
+    track_lines: list[MatrixTrackLine] = F(..., "-", min_length=1)
+    damping: Damping = Damping()
+    modes: Modes = Modes()
+    monitors: list[Monitor] | None = None
+
+
+BridgeSpec = Annotated[Union[GirderBridge, MatrixBridge], Field(discriminator="type")]
