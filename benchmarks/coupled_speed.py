@@ -12,7 +12,7 @@ import time
 
 import wvb
 from wvb.bridge.library import build_bridge
-from wvb.simulation import crossing_duration
+from wvb.simulation import default_duration
 from wvb.solver.wind_coupling import wind_histories
 from wvb.vehicle.train import build_vehicle_system
 
@@ -37,7 +37,7 @@ def main():
         sc.train.wheel_rail.creep_law = law
         s = build_vehicle_system(sc, bridge)
         X0 = s.static_equilibrium()
-        a.duration = a.duration or crossing_duration(sc, s)
+        a.duration = a.duration or default_duration(sc, s)
         s.history = wind_histories(sc, bridge, s, a.duration)  # wind on the cars and the deck
         for method in ("dbc", "eft"):
             s.simulate(1e-4, 0.01, X0=X0, method=method)  # compile

@@ -18,6 +18,7 @@ from wvb import schema
 from wvb.bridge.spec import (Bearings, BoxSection, BridgeSpec, Damping, GeneralSection, GirderBridge,  # noqa: F401
                              MatrixBridge, MatrixTrackLine, Material, Modes, Monitor, Piers, RectangularSection,
                              SectionSpec, TrackLine)  # (re-exported: the bridge table's models)
+from wvb.bridge.nodal_loads import Loads
 from wvb.schema import F, FieldProblem, ScenarioError, Strict  # noqa: F401  (re-exported)
 from wvb.schema import did_you_mean as _did_you_mean  # noqa: F401  (re-exported)
 from wvb.track.spec import TrackSpec
@@ -35,6 +36,10 @@ class CarSpec(Strict):
     length: float = F(25.0, "m", gt=0, description="coupler to coupler")
     bogie_distance: float = F(17.5, "m", gt=0, description="distance between bogie centres")
     wheelbase: float = F(2.5, "m", gt=0)
+    axles: list[Annotated[float, Field(ge=0)]] | None = F(None, "m", min_length=1, description="axle positions "
+                                                          "from the car's front (axle-load models; instead of the "
+                                                          "two bogies of bogie_distance and wheelbase), e.g. [0.0] "
+                                                          "for a single moving force")
     axle_load: float | None = F(None, "N", gt=0, description="static axle load (axle-load models)")
     unsprung_mass: float = F(2000.0, "kg", gt=0, description="wheelset and its share of the primary parts")
     suspension_stiffness: float = F(1.0e6, "N/m", gt=0, description="equivalent suspension per axle")
@@ -42,7 +47,12 @@ class CarSpec(Strict):
 
     @model_validator(mode="after")
     def _geometry(self):
-        if self.bogie_distance + self.wheelbase > self.length:
+        if self.axles is not None:
+            if self.vehicle is not None:
+                raise FieldProblem("axles", "only for the axle-load models; a multibody vehicle has its own axles")
+            if max(self.axles) > self.length:
+                raise FieldProblem("axles", f"positions must be <= length = {self.length} m, got {max(self.axles)} m")
+        elif self.bogie_distance + self.wheelbase > self.length:
             raise FieldProblem("bogie_distance", f"bogie_distance + wheelbase must be <= length = {self.length} m, "
                                                  f"got {self.bogie_distance + self.wheelbase} m")
         if self.axle_load is not None and self.axle_load / 9.81 <= self.unsprung_mass:
@@ -145,6 +155,7 @@ class Scenario(Strict):
     train: Train | None = None
     track: TrackSpec | None = None
     wind: Wind | None = None
+    loads: Loads | None = None
     analysis: Analysis = Analysis()
     sweep: Sweep | None = None
 

@@ -1,4 +1,5 @@
-"""Run a scenario end to end: bridge → modal body → coupled moving-load system → xarray results."""
+"""Run a scenario end to end: bridge → modal body → coupled system (multibody train, axle loads or the bridge
+alone) with its loads → time integration → xarray results."""
 
 from __future__ import annotations
 
@@ -10,65 +11,85 @@ import xarray as xr
 import wvb
 from wvb.bridge.library import build_bridge, default_monitors
 from wvb.scenario import Scenario, ScenarioError
-from wvb.solver.system import MovingLoadSystem
+from wvb.solver.moving_loads import MovingLoadSystem
 from wvb.vehicle.consist import axle_layout
 
 
-def build_system(sc: Scenario, bridge=None) -> MovingLoadSystem:
-    """The coupled system of a scenario (bridge built unless given)."""
-    if sc.train is None:
-        raise ScenarioError("train: missing; a run needs a [train] table (vehicles crossing the bridge)")
+def build_system(sc: Scenario, bridge=None):
+    """The coupled system of a scenario (bridge built unless given): a VehicleSystem for a multibody train, a
+    MovingLoadSystem for axle loads (moving forces, sprung masses) or for the bridge alone (no [train])."""
     bridge = bridge if bridge is not None else build_bridge(sc.bridge, sc.base_dir)
     tr = sc.train
+    if tr is not None and tr.model == "multibody":
+        from wvb.vehicle.train import build_vehicle_system
+
+        return build_vehicle_system(sc, bridge)
+    modal = bridge.modal
+    if tr is None:
+        if sc.loads is None and sc.wind is None:
+            raise ScenarioError("train: missing; a run needs a [train] (vehicles crossing the bridge), "
+                                "[[loads.nodal]] or [wind] loads on the bridge")
+        return MovingLoadSystem(bridge=modal, line=modal.line("deck"), axles=np.zeros((0, 6)), speed=0.0)
     lay = axle_layout(tr)
     x0 = -tr.approach + lay["offset"]
     axles = np.column_stack([x0, lay["P"], lay["m_w"], lay["m_b"], lay["k"], lay["c"]])
-    return MovingLoadSystem(bridge=bridge.modal, line=bridge.modal.line(tr.track), axles=axles, speed=tr.speed,
-                            model=tr.model, kc=tr.contact_stiffness, axle_car=lay["car"])
+    return MovingLoadSystem(bridge=modal, line=modal.line(tr.track), axles=axles, speed=tr.speed,
+                            model=tr.model, kc=tr.contact_stiffness, axle_car=lay["car"], x_front0=-tr.approach,
+                            train_length=float(lay["length"]))
 
 
-def crossing_duration(sc: Scenario, system) -> float:
-    """Simulated time [s] of a multibody train run: from the start (the front ``train.approach`` before the
-    bridge) until the last wheelset has left the bridge, plus ``analysis.tail``."""
+def default_duration(sc: Scenario, system) -> float:
+    """Simulated time [s] from the start (the train front ``train.approach`` before the bridge) until the last
+    axle (multibody: the rear of the last car) has left the bridge, plus ``analysis.tail``;
+    ``analysis.duration`` if given (required without a train)."""
+    if sc.analysis.duration is not None:
+        return sc.analysis.duration
+    if sc.train is None:
+        raise ScenarioError("analysis.duration: required without a [train] (the time to simulate, in s)")
     x_end = system.line.x_range[1] if system.line is not None else 0.0
+    if isinstance(system, MovingLoadSystem):
+        return (x_end - float(np.min(system.axles[:, 0]))) / system.speed + sc.analysis.tail
     return (x_end + sc.train.approach + system.train_length) / system.speed + sc.analysis.tail
 
 
-def default_duration(sc: Scenario, system: MovingLoadSystem) -> float:
-    """Time [s] until the last axle has left the girder, plus the scenario's tail."""
-    x_end = system.line.x_range[1]
-    return (x_end - float(np.min(system.axles[:, 0]))) / system.speed + sc.analysis.tail
+def load_histories(sc: Scenario, bridge, system, duration: float) -> tuple | None:
+    """(dt [s], state indices, forces (nh, nt)) of the wind (cars and deck) and the nodal loads on the
+    bridge modes, on one time grid from t = 0, or None. The nodal loads are sampled every
+    min(analysis.dt, 1 ms) (linear interpolation between samples: 0.05 % error on a 10 Hz harmonic); the
+    wind, sampled at its own step, is then resampled onto that grid by the same interpolation."""
+    from wvb.solver.wind_coupling import wind_histories
+
+    nm = system.n_modes
+    wind = wind_histories(sc, bridge if nm else None, system, duration)
+    if sc.loads is None or not sc.loads.nodal or not nm:
+        return wind
+    from wvb.bridge.nodal_loads import nodal_modal_histories
+
+    h = min(sc.analysis.dt, 1e-3)
+    Q = nodal_modal_histories(sc.loads, bridge.modal, h, duration, sc.base_dir)
+    rows, values = list(range(nm)), list(Q)
+    if wind is not None:
+        t = h * np.arange(Q.shape[1])
+        tw = wind[0] * np.arange(wind[2].shape[1])
+        rows += list(wind[1])
+        values += [np.interp(t, tw, v) for v in wind[2]]
+    return h, np.array(rows, np.int64), np.array(values, float)
 
 
 def run(sc: Scenario, progress=None, bridge=None) -> xr.Dataset:
-    """Simulate a scenario; returns an ``xarray.Dataset`` (see DESIGN.md "Results")."""
+    """Simulate a scenario; returns an ``xarray.Dataset`` (see docs/architecture.md "Results").
+
+    One path for every train model: build the system, check the step, its loads (wind, nodal), integrate,
+    and the results of its model."""
+    from wvb.solver.integrators import check_explicit_step
+    from wvb.solver.train_system import VehicleSystem
+
     t0 = _time.perf_counter()
     bridge = bridge if bridge is not None else build_bridge(sc.bridge, sc.base_dir)
-    if sc.train is not None and sc.train.model == "multibody":
-        ds = run_multibody(sc, bridge, progress)
-        ds.attrs["wall_time_s"] = round(_time.perf_counter() - t0, 3)
-        return ds
     system = build_system(sc, bridge)
+    multibody = isinstance(system, VehicleSystem)
     an = sc.analysis
-    duration = an.duration if an.duration is not None else default_duration(sc, system)
-    try:
-        out = system.simulate(an.dt, duration, an.integrator, an.output_every, progress=progress)
-    except ValueError as exc:
-        raise ScenarioError(str(exc)) from None
-    ds = to_dataset(sc, bridge, system, out)
-    ds.attrs["wall_time_s"] = round(_time.perf_counter() - t0, 3)
-    return ds
-
-
-def run_multibody(sc: Scenario, bridge, progress=None) -> xr.Dataset:
-    """Multibody cars coupled to the bridge modes: one system (DBC) by Zhai's explicit method or Newmark's
-    average acceleration, or partitioned (EFT: vehicle by Zhai, bridge by Newmark)."""
-    from wvb.solver.integrators import check_explicit_step
-    from wvb.vehicle.train import build_vehicle_system, vehicle_coords, vehicle_dataset
-
-    system = build_vehicle_system(sc, bridge)
-    an = sc.analysis
-    if an.integrator == "newmark" and an.solver == "eft":
+    if multibody and an.integrator == "newmark" and an.solver == "eft":
         raise ScenarioError('analysis.integrator: with solver = "eft" the vehicle runs with "zhai" (the bridge '
                             'with Newmark); for "newmark" on the whole system use solver = "dbc"')
     if an.integrator == "zhai":  # Newmark's iteration reports a step too large for it as not converging
@@ -76,15 +97,27 @@ def run_multibody(sc: Scenario, bridge, progress=None) -> xr.Dataset:
             check_explicit_step(an.dt, system.stiff_rates())
         except ValueError as exc:
             raise ScenarioError(str(exc)) from None
-    method = "dbc-newmark" if an.integrator == "newmark" else an.solver
-    duration = an.duration if an.duration is not None else crossing_duration(sc, system)
-    from wvb.solver.wind_coupling import wind_histories
-
-    hist = wind_histories(sc, bridge if system.n_modes else None, system, duration)
+    duration = default_duration(sc, system)
+    hist = load_histories(sc, bridge, system, duration)
     if hist is not None:
         system.history = hist
-    out = system.simulate(an.dt, duration, every=an.output_every, progress=progress, method=method,
-                          tol=an.eft_tolerance, max_iter=an.eft_max_iterations)
+    if multibody:
+        method = "dbc-newmark" if an.integrator == "newmark" else an.solver
+        out = system.simulate(an.dt, duration, every=an.output_every, progress=progress, method=method,
+                              tol=an.eft_tolerance, max_iter=an.eft_max_iterations)
+        ds = multibody_dataset(sc, bridge, system, out, method)
+    else:
+        out = system.simulate(an.dt, duration, an.integrator, an.output_every, progress=progress)
+        ds = to_dataset(sc, bridge, system, out)
+    ds.attrs["wall_time_s"] = round(_time.perf_counter() - t0, 3)
+    return ds
+
+
+def multibody_dataset(sc: Scenario, bridge, system, out: dict, method: str) -> xr.Dataset:
+    """Results of a multibody train (and the bridge modes under it, DBC or EFT) as a Dataset."""
+    from wvb.vehicle.train import vehicle_coords, vehicle_dataset
+
+    an = sc.analysis
     nm = system.n_modes
     dv = vehicle_dataset(system, out)
     coords = {"time": ("time", out["t"], {"units": "s", "long_name": "time"}), **vehicle_coords(system)}
@@ -166,7 +199,7 @@ def to_dataset(sc: Scenario, bridge, system: MovingLoadSystem, out: dict) -> xr.
         "axle_x0": ("axle", system.axles[:, 0], {"units": "m", "long_name": "axle position at t = 0"}),
     })
     ds = xr.Dataset(dv, coords=coords)
-    ds.attrs.update(_attrs(sc, out, system.speed, system.model))
+    ds.attrs.update(_attrs(sc, out, system.speed, system.model if sc.train is not None else "none"))
     ds.attrs["newmark_max_iterations"] = int(out["newmark_iterations"])
     return ds
 

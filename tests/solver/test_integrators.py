@@ -4,9 +4,9 @@ import numpy as np
 import pytest
 
 from wvb.bridge.modal import LineShapes, ModalBridge
-from wvb.solver import kernels
+from wvb.solver import moving_loads as kernels
 from wvb.solver.integrators import check_explicit_step, zhai_stability_limit
-from wvb.solver.system import MovingLoadSystem
+from wvb.solver.moving_loads import MovingLoadSystem
 
 
 def oscillator(omega=2 * np.pi, zeta=0.0):
@@ -23,12 +23,12 @@ def free_vibration(sys_, dt, T, integrator, q0=1.0):
     n = int(round(T / dt))
     Xo, Vo, Ao = (np.zeros((n + 1, 1)) for _ in range(3))
     Fo, to = np.zeros((n + 1, 0)), np.zeros(n + 1)
-    args = (sys_.bridge.omega, sys_.bridge.zeta, sys_.line_tuple(), sys_.axles, 1.0, 0, 1.0)
+    sys = sys_.kernel()
     if integrator == "zhai":
-        kernels.zhai_steps(X, V, A, A.copy(), 0.0, dt, n, 0, 1, 0, Xo, Vo, Ao, Fo, to, *args, 0.5, 0.5)
+        kernels.zhai_steps(X, V, A, A.copy(), 0.0, dt, n, 0, 1, 0, Xo, Vo, Ao, Fo, to, sys, 0.5, 0.5)
     else:
         kd, cd = sys_.diag_rates()
-        kernels.newmark_steps(X, V, A, 0.0, dt, n, 0, 1, 0, Xo, Vo, Ao, Fo, to, *args, 0.25, 0.5, kd, cd, 1e-12, 50)
+        kernels.newmark_steps(X, V, A, 0.0, dt, n, 0, 1, 0, Xo, Vo, Ao, Fo, to, sys, 0.25, 0.5, kd, cd, 1e-12, 50)
     return to[:n], Xo[:n, 0], Vo[:n, 0]
 
 

@@ -3,7 +3,7 @@
 import numpy as np
 import pytest
 
-import wvb.solver.system as system_mod
+import wvb.solver.moving_loads as system_mod
 from tests.conftest import axle_scenario
 from wvb.simulation import build_system
 

@@ -7,7 +7,7 @@ cases (wvb/verify/vehicle.py), run by tests/verify/test_cases.py.
 import numpy as np
 import pytest
 
-from wvb.vehicle.dynamics import VehicleSystem
+from wvb.solver.train_system import VehicleSystem
 from wvb.vehicle.library import load_vehicle
 from wvb.vehicle.model import compile_train
 from wvb.vehicle.wheelrail import conical_contact

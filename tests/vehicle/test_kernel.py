@@ -1,4 +1,4 @@
-"""The vehicle kernel: the linear suspension summed per car type against the assembled matrices; the creep
+"""The suspension kernel: the linear suspension summed per car type against the assembled matrices; the creep
 laws, tabulated FASTSIM (law 3) against direct FASTSIM on a running car."""
 
 import numpy as np
@@ -6,8 +6,7 @@ import pytest
 
 import wvb
 from wvb.scenario import WheelRail
-from wvb.vehicle import kernel
-from wvb.vehicle.dynamics import linear_tuple
+from wvb.vehicle.suspension import car_linear_forces, train_kernel
 from wvb.vehicle.model import LINEAR
 from wvb.vehicle.train import build_vehicle_system
 from wvb.verify.vehicle import car_system
@@ -28,7 +27,7 @@ def test_linear_suspension_per_car_type_equals_the_assembled_matrices():
     rng = np.random.default_rng(0)
     X, V = rng.normal(0, 1e-2, n), rng.normal(0, 1e-1, n)
     Q = np.zeros(n)
-    kernel.car_linear_forces(X, V, Q, *linear_tuple(tr))
+    car_linear_forces(X, V, Q, train_kernel(tr).linear)
     ref = -(K @ X + C @ V)
     assert tr.lin_type_n.sum() == 8  # every car summed once
     np.testing.assert_allclose(Q, ref, rtol=1e-9, atol=1e-9 * np.abs(ref).max())

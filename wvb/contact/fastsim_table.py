@@ -38,7 +38,7 @@ from functools import lru_cache
 import numpy as np
 from numba import njit
 
-from wvb.contact.creep import fastsim_normalized, fastsim_pressure_sum
+from wvb.contact.fastsim import fastsim_normalized, fastsim_pressure_sum
 
 __all__ = ["fastsim_table", "fastsim_table_batch", "TABLE_SHAPE", "TABLE_GRID", "RHO_RANGE", "SHAPE_AXIS"]
 

@@ -10,6 +10,7 @@ from __future__ import annotations
 
 import numpy as np
 
+from wvb.schema import ScenarioError
 from wvb.wind.coefficients import DECK_CLASSES, deck_class_history
 
 
@@ -22,56 +23,75 @@ def smoothstep_ramp(t: np.ndarray, ramp: float) -> np.ndarray:
 
 
 def wind_histories(sc, bridge_model, system, duration: float, ramp: float = 2.0) -> tuple | None:
-    """(dt [s], state indices (nh,), generalized forces (nh, nt)) of the scenario's wind on ``system``
-    (a VehicleSystem) over ``duration`` [s], or None without a [wind] table.
+    """(dt [s], state indices (nh,), generalized forces (nh, nt)) of the scenario's wind on ``system`` over
+    ``duration`` [s], or None without a [wind] table.
 
+    ``system`` is a VehicleSystem (multibody cars: wind on every car body and on the deck) or a
+    MovingLoadSystem (axle loads or none: wind on the deck only, an axle-load car has no car body to load).
     Cars: F_y, F_z and the roll moment moved from the wind marker to the car-body CG,
     M_cg = M_marker − (h_marker − h_cg) F_y. Deck: Q_j(t) = Σ_e Φ_jᵀ (consistent nodal loads), with the
     coefficient class of each element following the train.
     """
-    from wvb.wind.deck import deck_point_loads, deck_wind_model
-    from wvb.wind.moving import car_wind_loads
     from wvb.wind.spec import simulate_scenario_field, wind_setup
 
     w = getattr(sc, "wind", None)
     if w is None:
         return None
+    multibody = hasattr(system, "train")
+    if not multibody and sc.train is not None and sc.train.track in w.tracks.lines:
+        raise ScenarioError(f"wind.tracks.lines: wind on the cars needs train.model = \"multibody\" (an axle-load "
+                            f"car has no car body); remove '{sc.train.track}' to load the deck only")
     setup = wind_setup(sc, w)
     field = simulate_scenario_field(sc, w)
     dt = float(field.dt)
     n = int(np.ceil(duration / dt)) + 2
     t = dt * np.arange(n)
     ramp_t = smoothstep_ramp(t, ramp)
+    rows, values = car_wind_forces(sc, setup, field, system, t) if multibody else ([], [])
+    if bridge_model is not None and np.any(setup.line == "deck"):
+        Q = deck_wind_forces(sc, setup, field, bridge_model, system, t)
+        rows += list(range(Q.shape[0]))
+        values += list(Q)
+    if not rows:
+        return None
+    return dt, np.array(rows, np.int64), np.array(values, float) * ramp_t
+
+
+def car_wind_forces(sc, setup, field, system, t) -> tuple[list, list]:
+    """(state indices, force histories) of the wind on the car bodies of a multibody train [N, N m]."""
+    from wvb.wind.moving import car_wind_loads
+
     tr = system.train
     rows, values = [], []
     line = sc.train.track
+    v = setup.spec.vehicle
+    marker = v.marker_height if v.marker_height is not None else setup.spec.tracks.carbody_height
     for c in range(tr.n_cars):
         cb = int(np.flatnonzero((tr.body_car == c) & (tr.body_kind == 0))[0])
         x0 = system.x_front0 + tr.car_front[c] - 0.5 * tr.car_length[c]
         Fy, Fz, M = car_wind_loads(field, setup, line, x0, system.speed, t, float(tr.car_length[c]))
-        v = setup.spec.vehicle
-        marker = v.marker_height if v.marker_height is not None else setup.spec.tracks.carbody_height
         M_cg = M - (marker - tr.body_pos[cb, 2]) * Fy
         for k, f in ((1, Fy), (2, Fz), (3, M_cg)):
             rows.append(int(tr.body_dof[cb, k]))
-            values.append(np.asarray(f, float) * ramp_t)
-    if bridge_model is not None and np.any(setup.line == "deck"):
-        dm = deck_wind_model(setup, bridge_model)
-        M_f = field.u.shape[1]
-        idx = np.arange(n) % M_f  # the field is periodic over its duration
-        u, ww = field.u[dm.index][:, idx], field.w[dm.index][:, idx]
-        q_by_class = np.stack([deck_point_loads(dm, u, ww, dt, c, setup.spec.static, setup.spec.buffeting)
-                               for c in range(len(DECK_CLASSES))])
-        deck = bridge_model.modal.line("deck")
-        x_front = system.x_front0 + system.speed * t
-        side = "windward" if bridge_model.modal.line(line).ey < 0 else "leeward"
-        classes = deck_class_history(deck.elem_x0, deck.elem_len, x_front - system.train_length, x_front, side)
-        from wvb.wind.loads import deck_modal_forces_switching
+            values.append(np.asarray(f, float))
+    return rows, values
 
-        Q = deck_modal_forces_switching(dm.op, bridge_model.modal.girder_shapes, q_by_class, classes)
-        for j in range(Q.shape[0]):
-            rows.append(j)
-            values.append(Q[j] * ramp_t)
-    if not rows:
-        return None
-    return dt, np.array(rows, np.int64), np.array(values, float)
+
+def deck_wind_forces(sc, setup, field, bridge_model, system, t) -> np.ndarray:
+    """Modal forces (n_modes, nt) of the wind on the deck, the coefficients of each element switching while
+    the train ([x_front − train_length, x_front], moving at the system's speed) covers it."""
+    from wvb.wind.deck import deck_point_loads, deck_wind_model
+    from wvb.wind.loads import deck_modal_forces_switching
+
+    dm = deck_wind_model(setup, bridge_model)
+    M_f = field.u.shape[1]
+    idx = np.arange(len(t)) % M_f  # the field is periodic over its duration
+    u, ww = field.u[dm.index][:, idx], field.w[dm.index][:, idx]
+    dt = float(field.dt)
+    q_by_class = np.stack([deck_point_loads(dm, u, ww, dt, c, setup.spec.static, setup.spec.turbulence)
+                           for c in range(len(DECK_CLASSES))])
+    deck = bridge_model.modal.line("deck")
+    x_front = system.x_front0 + system.speed * t
+    side = "windward" if sc.train is None or bridge_model.modal.line(sc.train.track).ey < 0 else "leeward"
+    classes = deck_class_history(deck.elem_x0, deck.elem_len, x_front - system.train_length, x_front, side)
+    return deck_modal_forces_switching(dm.op, bridge_model.modal.girder_shapes, q_by_class, classes)

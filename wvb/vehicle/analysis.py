@@ -12,7 +12,7 @@ from __future__ import annotations
 
 import numpy as np
 
-from wvb.vehicle.dynamics import VehicleSystem
+from wvb.solver.train_system import VehicleSystem
 
 _AX = ("x", "y", "z", "rx", "ry", "rz")
 _NAMES = {
@@ -113,7 +113,7 @@ def mechanical_energy(system: VehicleSystem, X, V, S=None) -> float:
     ½ k_s (e − s)² in series-damper springs; Hertz: (2/5) K δn^{5/2} per wheel (N = K δn^{3/2}).
     Tables are integrated exactly (piecewise linear force).
     """
-    from wvb.vehicle import kernel as K
+    from wvb.contact import kernel as K
     from wvb.vehicle.model import BUMP, LINEAR, MAXWELL, TABLE
 
     tr = system.train
@@ -151,8 +151,8 @@ def mechanical_energy(system: VehicleSystem, X, V, S=None) -> float:
         iy, izw, ip, _ = tr.ws_dof[w]
         K.lookup(cm.table, cm.y0, cm.dy, X[iy] - rail[0], row)
         for s in range(2):
-            yc = row[4 + s]
-            pen = ((row[20] + row[21] * yc) - (X[izw] + X[ip] * yc)) * np.cos(row[2 + s])
+            yc = row[K.COL_YC + s]
+            pen = ((row[K.COL_Z0] + row[K.COL_PHI0] * yc) - (X[izw] + X[ip] * yc)) * np.cos(row[K.COL_DELTA + s])
             if pen > 0:
-                E += 0.4 * row[6 + s] * pen**2.5
+                E += 0.4 * row[K.COL_K + s] * pen**2.5
     return float(E)

@@ -56,7 +56,7 @@ def cmd_describe(args) -> int:
 
 def first_car_system(sc, law: int = 0, geometry=None):
     """The scenario's first car alone on rigid track, its contact linearized (Kalker linear creep)."""
-    from wvb.vehicle.dynamics import VehicleSystem
+    from wvb.solver.train_system import VehicleSystem
     from wvb.vehicle.model import compile_train
     from wvb.vehicle.train import train_specs
     from wvb.vehicle.wheelrail import contact_model

@@ -2,7 +2,8 @@
 
 Cars follow each other from the front (the first car leads, at the largest x). In each car the two
 bogie centres sit ±bogie_distance/2 from the car centre and the axles ±wheelbase/2 from each bogie
-centre. Positions are relative to the front of the train [m].
+centre, unless the car lists its ``axles`` (positions from its front: one axle is a single moving force).
+Positions are relative to the front of the train [m].
 """
 
 from __future__ import annotations
@@ -10,7 +11,7 @@ from __future__ import annotations
 import numpy as np
 
 from wvb.scenario import Train
-from wvb.solver.kernels import G
+from wvb.solver.coupled import G_ACC as G
 
 
 def axle_layout(train: Train) -> dict[str, np.ndarray]:
@@ -24,12 +25,14 @@ def axle_layout(train: Train) -> dict[str, np.ndarray]:
     for i, name in enumerate(train.consist):
         car = train.cars[name]
         centre = front - car.length / 2
-        for b in (+1, -1):
-            for a in (+1, -1):
-                x = centre + b * car.bogie_distance / 2 + a * car.wheelbase / 2
-                mb = car.axle_load / G - car.unsprung_mass
-                rows.append((x, i, car.axle_load, car.unsprung_mass, mb, car.suspension_stiffness,
-                             car.suspension_damping))
+        if car.axles is not None:
+            xs = [front - a for a in car.axles]
+        else:
+            xs = [centre + b * car.bogie_distance / 2 + a * car.wheelbase / 2 for b in (+1, -1) for a in (+1, -1)]
+        mb = car.axle_load / G - car.unsprung_mass
+        for x in xs:
+            rows.append((x, i, car.axle_load, car.unsprung_mass, mb, car.suspension_stiffness,
+                         car.suspension_damping))
         front -= car.length
     arr = np.array(rows, float)
     return {"offset": arr[:, 0], "car": arr[:, 1].astype(int), "P": arr[:, 2], "m_w": arr[:, 3],

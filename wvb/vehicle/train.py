@@ -12,8 +12,9 @@ from __future__ import annotations
 import numpy as np
 import xarray as xr
 
-from wvb.vehicle import kernel as K
-from wvb.vehicle.dynamics import Irregularity, VehicleSystem
+from wvb.contact import kernel as K
+from wvb.solver.train_system import VehicleSystem
+from wvb.track.state import Irregularity
 from wvb.vehicle.library import load_vehicle
 from wvb.vehicle.model import compile_train, suspension_forces
 from wvb.vehicle.wheelrail import contact_model

@@ -1,4 +1,4 @@
-"""Contact models for the vehicle time loop: the kernel's contact table (see wvb.vehicle.kernel) built
+"""Contact models for the vehicle time loop: the kernel's contact table (see wvb.contact.kernel) built
 from a contact-geometry table of real profiles, or from an equivalent-conicity (cone on knife-edge rail)
 idealization used for linear analysis and verification.
 """
@@ -7,15 +7,14 @@ from __future__ import annotations
 
 import numpy as np
 
-from wvb.vehicle.dynamics import ContactModel
-from wvb.vehicle.kernel import N_COLS, TABLE_COLUMNS
+from wvb.contact.kernel import CREEP_LAW_CODES, LAW_SHE, N_COLS, TABLE_COLUMNS, ContactModel
 
 col = {name: i for i, name in enumerate(TABLE_COLUMNS)}
 
 
 def conical_contact(r0: float, conicity: float, half_gauge: float, hertz_k: float, a_star: float, b_star: float,
                     kalker: tuple[float, float, float, float], y_max: float = 0.02, dy: float = 1.0e-4,
-                    shear_modulus: float = 8.0e10, mu: float = 0.3, law: int = 1) -> ContactModel:
+                    shear_modulus: float = 8.0e10, mu: float = 0.3, law: int = LAW_SHE) -> ContactModel:
     """Cone of half-angle atan(λ) on knife-edge rails: r_L,R = r0 ± λ y, δ = λ, contact at ±b.
 
     The wheelset rolls by φ0 = λ y / b so that both wheels touch; its centre height is unchanged. Hertz
@@ -69,9 +68,6 @@ def kernel_table_from_geometry(geo, youngs_modulus: float, poisson: float) -> np
     t[:, col["z0"]] = geo["z"]
     t[:, col["phi0"]] = geo["roll"]
     return t
-
-
-CREEP_LAW_CODES = {"kalker-linear": 0, "shen-hedrick-elkins": 1, "fastsim": 2, "fastsim-table": 3}
 
 
 def contact_model(spec, r0: float) -> ContactModel:

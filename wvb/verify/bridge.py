@@ -7,7 +7,7 @@ import numpy as np
 from wvb.bridge.fe import Section, assemble
 from wvb.bridge.library import build_bridge, modal_body, straight_beam
 from wvb.scenario import Damping, load_scenario
-from wvb.solver.system import MovingLoadSystem
+from wvb.solver.moving_loads import MovingLoadSystem
 from wvb.verify import Check, case
 from wvb.verify import analytic
 

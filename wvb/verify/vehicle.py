@@ -6,7 +6,7 @@ import numpy as np
 
 from wvb.scenario import WheelRail
 from wvb.vehicle.analysis import mechanical_energy, modes
-from wvb.vehicle.dynamics import VehicleSystem
+from wvb.solver.train_system import VehicleSystem
 from wvb.vehicle.library import load_vehicle
 from wvb.vehicle.model import compile_train
 from wvb.vehicle.spec import VehicleSpec
@@ -176,7 +176,7 @@ def irregular_run(dt: float, duration: float = 3.0, seed: int = 11) -> dict:
     """One motor car at 200 km/h on rigid track with German low-disturbance irregularities (1–120 m)."""
     from wvb.random import stream
     from wvb.track.irregularity import generate_irregularity
-    from wvb.vehicle.dynamics import Irregularity
+    from wvb.track.state import Irregularity
 
     s = car_system()
     irr = generate_irregularity("german-low", 60.0 + SPEED * duration, 0.1, (1.0, 120.0), seed=stream(seed, "track"),

@@ -1,0 +1,230 @@
+"""Equations of motion of a train of multibody cars on track with irregularities — rigid, or the track
+line of a modal bridge (dummy-body coupling) — as one compiled force evaluation over flat arrays, with the
+named data it reads (:class:`CoupledKernel`) and its scratch.
+
+State X = [q (bridge modal coordinates, mass-normalized; none on rigid track) | vehicle DOFs].
+Vehicle: M ẍ = Q_susp(x, ẋ, s) + Q_wr(x, ẋ, t) + Q_grav + Q_ext(t), with the diagonal rigid-body mass
+matrix M (CG coordinates, principal axes), damper internal states s (ṡ from the Maxwell elements), wheel–rail
+forces per wheelset from :mod:`wvb.contact.kernel`, suspension forces from :mod:`wvb.vehicle.suspension`,
+external forces from :mod:`wvb.solver.loads`.
+Bridge: q̈ + 2ζω q̇ + ω² q = Σ_wheelsets Φ(x)ᵀ F_rail (+ external modal forces), where F_rail = (lateral,
+vertical, roll moment) of the wheels on the rails and Φ the track line's rail-level shapes (wvb.bridge.modal).
+
+Rails: irregularities (vertical, lateral of the left and right rail along x, :mod:`wvb.track.state`) plus the
+bridge track line's motion, with velocity Φ q̇ + V Φ′ q (the convective term of the moving contact point).
+The train moves at constant speed V; wheelset i is at x_i(t) = x_front0 + ws_x_i + V t.
+"""
+
+from __future__ import annotations
+
+from typing import NamedTuple
+
+import numpy as np
+from numba import njit
+
+from wvb.bridge.modal import girder_range, rail_shape_slope
+from wvb.contact import kernel as ck
+from wvb.contact.kernel import ContactKernel, ContactScratch, contact_scratch
+from wvb.solver.loads import ExternalLoads, add_external_forces
+from wvb.track.state import TrackKernel, track_state
+from wvb.vehicle.suspension import TrainKernel, element_forces
+
+G_ACC = 9.81  # m/s², gravitational acceleration
+
+# status codes of the stepping kernels (:mod:`wvb.solver.dbc`, :mod:`wvb.solver.eft`)
+OK, NON_FINITE, LEFT_TABLE, FORCE_BOUND, NOT_CONVERGED = 0, 1, 2, 3, 4
+
+
+class BridgeKernel(NamedTuple):
+    """The modal bridge under the train (:func:`bridge_kernel`): nm = len(omega) modes first in the state
+    (nm = 0: rigid track)."""
+
+    omega: np.ndarray  # (nm,) circular frequencies [rad/s]
+    zeta: np.ndarray  # (nm,) damping ratios
+    line: tuple  # the track line's shapes (``LineShapes.kernel_tuple``)
+
+
+def bridge_kernel(bridge, line) -> BridgeKernel:
+    """The kernels' view of a modal bridge's track line, or an empty bridge (``bridge`` None: rigid track)."""
+    if bridge is None:
+        from wvb.bridge.modal import LineShapes
+
+        z = np.zeros(0)
+        line = LineShapes("none", np.zeros(1), np.ones(1), np.zeros(1, int), np.zeros(1, int), np.zeros((1, 0, 5)),
+                          0.0, 0.0)
+        return BridgeKernel(z, z, line.kernel_tuple())
+    return BridgeKernel(bridge.omega.astype(float), bridge.zeta.astype(float), line.kernel_tuple())
+
+
+class CoupledKernel(NamedTuple):
+    """Everything the force evaluation reads."""
+
+    train: TrainKernel
+    contact: ContactKernel
+    track: TrackKernel
+    loads: ExternalLoads
+    speed: float  # m/s
+    x_front0: float  # m, train front at t = 0
+    bridge: BridgeKernel
+
+
+class CoupledScratch(NamedTuple):
+    """Outputs and work arrays of one force evaluation (:func:`coupled_scratch`)."""
+
+    wout: np.ndarray  # (nw, 2, N_WOUT) wheel outputs (``wvb.contact.kernel.WHEEL_OUT``)
+    fout: np.ndarray  # (nc,) suspension component forces
+    Sdot: np.ndarray  # (n_internal,) damper-state rates
+    work: np.ndarray  # (3, N_KCOLS) rail state, table row and scratch
+    bw: np.ndarray  # (6, nm) rail-level shapes and slopes at one wheelset
+    contact: ContactScratch
+
+
+@njit(cache=True)
+def coupled_scratch(sys, n_internal, n_components):
+    """A :class:`CoupledScratch` for the system ``sys`` (:class:`CoupledKernel`)."""
+    nw = sys.train.ws_dof.shape[0]
+    nm = sys.bridge.omega.shape[0]
+    return CoupledScratch(np.zeros((nw, 2, ck.N_WOUT)), np.zeros(n_components), np.zeros(n_internal),
+                          np.zeros((3, ck.N_KCOLS)), np.zeros((6, nm)), contact_scratch(nw, sys.contact.mu, nm))
+
+
+# fast-math without "nnan"/"ninf": the divergence checks must still see NaN and inf
+@njit(cache=True, fastmath={"contract", "reassoc", "nsz", "arcp"})
+def coupled_accelerations(t, X, V, S, A, sys, scr):
+    """Accelerations A of all DOFs at time t [s] and state (X, V, S); damper-state rates, wheel outputs and
+    suspension forces into ``scr`` (:class:`CoupledScratch`). Returns index+1 of the first wheelset that left
+    the contact table, else 0."""
+    tr, ct, br = sys.train, sys.contact, sys.bridge
+    speed = sys.speed
+    omega, zeta, line = br.omega, br.zeta, br.line
+    wout, Sdot, work, bw, cs_ = scr.wout, scr.Sdot, scr.work, scr.bw, scr.contact
+    nm = omega.shape[0]
+    n = X.shape[0]
+    for j in range(nm):
+        A[j] = -omega[j] * omega[j] * X[j] - 2.0 * zeta[j] * omega[j] * V[j]
+    for i in range(nm, n):
+        A[i] = 0.0
+    for i in range(Sdot.shape[0]):
+        Sdot[i] = 0.0
+    element_forces(X, V, S, A, Sdot, tr, scr.fout)
+    body_dof = tr.body_dof
+    for bdy in range(body_dof.shape[0]):
+        iz = body_dof[bdy, 2]
+        if iz >= 0:
+            A[iz] -= tr.body_mass[bdy] * G_ACC
+    add_external_forces(t, A, sys.loads)
+    rail = work[0, :8]
+    Qw = work[2, :4]
+    tmp = work[2, 8:16]
+    phi = bw[:3]
+    dphi = bw[3:]
+    cw, shp, onb = cs_.cw, cs_.shapes, cs_.on_bridge
+    ctab = ct.table
+    bad = 0
+    ws_dof = tr.ws_dof
+    nw = ws_dof.shape[0]
+    x_lo, x_hi = girder_range(line) if nm > 0 else (0.0, -1.0)
+    for w in range(nw):
+        x = sys.x_front0 + tr.ws_x[w] + speed * t
+        track_state(x, t, speed, sys.track, ct.half_gauge, rail, tmp)
+        on = x_lo <= x <= x_hi and rail_shape_slope(x, line, phi, dphi)
+        onb[w] = 1.0 if on else 0.0
+        if on:  # kept for the modal forces below
+            for j in range(nm):
+                shp[w, j] = phi[0, j]
+                shp[w, nm + j] = phi[1, j]
+                shp[w, 2 * nm + j] = phi[2, j]
+        if on:
+            for j in range(nm):
+                q = X[j]
+                qd = V[j]
+                rail[0] += phi[0, j] * q
+                rail[1] += phi[1, j] * q
+                rail[2] += phi[2, j] * q
+                rail[3] += dphi[0, j] * q
+                rail[4] += phi[0, j] * qd + speed * dphi[0, j] * q
+                rail[5] += phi[1, j] * qd + speed * dphi[1, j] * q
+                rail[6] += phi[2, j] * qd + speed * dphi[2, j] * q
+        iy, iz, ip, ir = ws_dof[w, 0], ws_dof[w, 1], ws_dof[w, 2], ws_dof[w, 3]
+        ok = ck.wheel_contacts(X[iy], X[iz], X[ip], X[ir], V[iy], V[iz], V[ip], V[ir], rail, speed, tr.ws_r0[w],
+                               ctab, ct.y0, ct.dy, 2 * w, cw)
+        if not ok and bad == 0:
+            bad = w + 1
+    ck.creep_all(cw, ct.shear_modulus, ct.mu, ct.law, cs_.mu, cs_.creep, cs_.work, ct.fastsim_table)
+    for w in range(nw):
+        for j in range(4):
+            Qw[j] = 0.0
+        ck.wheel_assemble(2 * w, cw, cs_.creep, Qw, wout[w])
+        iy, iz, ip, ir = ws_dof[w, 0], ws_dof[w, 1], ws_dof[w, 2], ws_dof[w, 3]
+        A[iy] += Qw[0]
+        A[iz] += Qw[1]
+        A[ip] += Qw[2]
+        A[ir] += Qw[3]
+        if onb[w] > 0.0:
+            # the wheels push the rails with −F at the contact points (lateral arm yc, at rail level)
+            flat = wout[w, 0, 3] + wout[w, 1, 3]
+            fver = wout[w, 0, 4] + wout[w, 1, 4]
+            mrol = cw[ck.CW_YC, 2 * w] * wout[w, 0, 4] + cw[ck.CW_YC, 2 * w + 1] * wout[w, 1, 4]
+            for j in range(nm):
+                A[j] -= shp[w, j] * flat + shp[w, nm + j] * fver + shp[w, 2 * nm + j] * mrol
+    minv = tr.minv
+    for i in range(nm, n):
+        A[i] *= minv[i - nm]
+    return bad
+
+
+@njit(cache=True)
+def finite(x):
+    """All entries of x finite (without a temporary array)."""
+    a0 = a1 = 0.0  # two accumulators: half the serial add latency
+    n = x.shape[0]
+    for i in range(0, n - 1, 2):
+        a0 += x[i] * 0.0  # inf·0 and NaN·0 are NaN
+        a1 += x[i + 1] * 0.0
+    if n % 2:
+        a0 += x[n - 1] * 0.0
+    return a0 + a1 == 0.0
+
+
+class Record(NamedTuple):
+    """Recorded samples (rows) of a run: state, rates, accelerations, wheel outputs, suspension forces, time."""
+
+    X: np.ndarray  # (n_rec, n)
+    V: np.ndarray
+    A: np.ndarray
+    W: np.ndarray  # (n_rec, nw, 2, N_WOUT)
+    F: np.ndarray  # (n_rec, nc)
+    t: np.ndarray  # (n_rec,) s
+
+
+class StepControl(NamedTuple):
+    """Parameters of the stepping kernels."""
+
+    psi: float  # Zhai's ψ
+    phi: float  # Zhai's φ
+    tol: float  # relative tolerance of the EFT / Newmark iteration
+    max_iter: int  # iterations at most per step
+    n_bound: np.ndarray  # (nw,) wheel-force bound [N]: a wheel force above it stops the run
+
+
+@njit(cache=True, inline="always")
+def check_and_record(X, V, A, scr, step, every, rec, bad, ctl, out, t):
+    """After a step: (status, info, rec) — status NON_FINITE, LEFT_TABLE (info: wheelset + 1), FORCE_BOUND
+    (info: wheelset + 1) or OK; every ``every``-th step recorded into row ``rec`` of ``out`` (:class:`Record`)."""
+    if not finite(X):
+        return NON_FINITE, 0, rec
+    if bad > 0:
+        return LEFT_TABLE, bad, rec
+    wout = scr.wout
+    for w in range(wout.shape[0]):
+        if wout[w, 0, 0] > ctl.n_bound[w] or wout[w, 1, 0] > ctl.n_bound[w]:
+            return FORCE_BOUND, w + 1, rec
+    if step % every == 0 and rec < out.t.shape[0]:
+        out.X[rec] = X
+        out.V[rec] = V
+        out.A[rec] = A
+        out.W[rec] = wout
+        out.F[rec] = scr.fout
+        out.t[rec] = t
+        rec += 1
+    return OK, 0, rec
