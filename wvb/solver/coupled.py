@@ -94,10 +94,15 @@ def coupled_accelerations(t, X, V, S, A, sys, scr):
     """Accelerations A of all DOFs at time t [s] and state (X, V, S); damper-state rates, wheel outputs and
     suspension forces into ``scr`` (:class:`CoupledScratch`). Returns index+1 of the first wheelset that left
     the contact table, else 0."""
-    tr, ct, br = sys.train, sys.contact, sys.bridge
-    speed = sys.speed
+    # the arrays read in the loops are taken out of the named data once: an array taken from a tuple inside
+    # a loop costs a reference-count increment and decrement per access (~0.7 µs per evaluation, 8 cars)
+    tr, ct, br, trk = sys.train, sys.contact, sys.bridge, sys.track
+    speed, x_front0 = sys.speed, sys.x_front0
     omega, zeta, line = br.omega, br.zeta, br.line
+    ws_dof, ws_x, ws_r0 = tr.ws_dof, tr.ws_x, tr.ws_r0
+    ctab, y0, dy, half_gauge = ct.table, ct.y0, ct.dy, ct.half_gauge
     wout, Sdot, work, bw, cs_ = scr.wout, scr.Sdot, scr.work, scr.bw, scr.contact
+    cw, shp, onb, creep = cs_.cw, cs_.shapes, cs_.on_bridge, cs_.creep
     nm = omega.shape[0]
     n = X.shape[0]
     for j in range(nm):
@@ -118,15 +123,12 @@ def coupled_accelerations(t, X, V, S, A, sys, scr):
     tmp = work[2, 8:16]
     phi = bw[:3]
     dphi = bw[3:]
-    cw, shp, onb = cs_.cw, cs_.shapes, cs_.on_bridge
-    ctab = ct.table
     bad = 0
-    ws_dof = tr.ws_dof
     nw = ws_dof.shape[0]
     x_lo, x_hi = girder_range(line) if nm > 0 else (0.0, -1.0)
     for w in range(nw):
-        x = sys.x_front0 + tr.ws_x[w] + speed * t
-        track_state(x, t, speed, sys.track, ct.half_gauge, rail, tmp)
+        x = x_front0 + ws_x[w] + speed * t
+        track_state(x, t, speed, trk, half_gauge, rail, tmp)
         on = x_lo <= x <= x_hi and rail_shape_slope(x, line, phi, dphi)
         onb[w] = 1.0 if on else 0.0
         if on:  # kept for the modal forces below
@@ -146,15 +148,15 @@ def coupled_accelerations(t, X, V, S, A, sys, scr):
                 rail[5] += phi[1, j] * qd + speed * dphi[1, j] * q
                 rail[6] += phi[2, j] * qd + speed * dphi[2, j] * q
         iy, iz, ip, ir = ws_dof[w, 0], ws_dof[w, 1], ws_dof[w, 2], ws_dof[w, 3]
-        ok = ck.wheel_contacts(X[iy], X[iz], X[ip], X[ir], V[iy], V[iz], V[ip], V[ir], rail, speed, tr.ws_r0[w],
-                               ctab, ct.y0, ct.dy, 2 * w, cw)
+        ok = ck.wheel_contacts(X[iy], X[iz], X[ip], X[ir], V[iy], V[iz], V[ip], V[ir], rail, speed, ws_r0[w],
+                               ctab, y0, dy, 2 * w, cw)
         if not ok and bad == 0:
             bad = w + 1
-    ck.creep_all(cw, ct.shear_modulus, ct.mu, ct.law, cs_.mu, cs_.creep, cs_.work, ct.fastsim_table)
+    ck.creep_all(cw, ct.shear_modulus, ct.mu, ct.law, cs_.mu, creep, cs_.work, ct.fastsim_table)
     for w in range(nw):
         for j in range(4):
             Qw[j] = 0.0
-        ck.wheel_assemble(2 * w, cw, cs_.creep, Qw, wout[w])
+        ck.wheel_assemble(2 * w, cw, creep, Qw, wout[w])
         iy, iz, ip, ir = ws_dof[w, 0], ws_dof[w, 1], ws_dof[w, 2], ws_dof[w, 3]
         A[iy] += Qw[0]
         A[iz] += Qw[1]
@@ -208,23 +210,23 @@ class StepControl(NamedTuple):
 
 
 @njit(cache=True, inline="always")
-def check_and_record(X, V, A, scr, step, every, rec, bad, ctl, out, t):
+def check_and_record(X, V, A, wout, fout, n_bound, step, every, rec, bad, out, t):
     """After a step: (status, info, rec) — status NON_FINITE, LEFT_TABLE (info: wheelset + 1), FORCE_BOUND
-    (info: wheelset + 1) or OK; every ``every``-th step recorded into row ``rec`` of ``out`` (:class:`Record`)."""
+    (info: wheelset + 1: a normal force above ``n_bound`` [N]) or OK; every ``every``-th step recorded into
+    row ``rec`` of ``out`` (:class:`Record`) with the wheel outputs ``wout`` and suspension forces ``fout``."""
     if not finite(X):
         return NON_FINITE, 0, rec
     if bad > 0:
         return LEFT_TABLE, bad, rec
-    wout = scr.wout
     for w in range(wout.shape[0]):
-        if wout[w, 0, 0] > ctl.n_bound[w] or wout[w, 1, 0] > ctl.n_bound[w]:
+        if wout[w, 0, 0] > n_bound[w] or wout[w, 1, 0] > n_bound[w]:
             return FORCE_BOUND, w + 1, rec
     if step % every == 0 and rec < out.t.shape[0]:
         out.X[rec] = X
         out.V[rec] = V
         out.A[rec] = A
         out.W[rec] = wout
-        out.F[rec] = scr.fout
+        out.F[rec] = fout
         out.t[rec] = t
         rec += 1
     return OK, 0, rec

@@ -22,6 +22,7 @@ def dbc_zhai_steps(X, V, S, A, Aprev, t0, dt, nsteps, step0, every, rec, out, sy
     """DBC by Zhai's explicit method on the whole state (the first step of a run: ψ = φ = 0); damper states
     by explicit Euler."""
     scr = coupled_scratch(sys, S.shape[0], out.F.shape[1])
+    wout, fout, n_bound = scr.wout, scr.fout, ctl.n_bound
     Sdot = scr.Sdot
     t = t0
     step = step0
@@ -35,7 +36,7 @@ def dbc_zhai_steps(X, V, S, A, Aprev, t0, dt, nsteps, step0, every, rec, out, sy
         step += 1
         t = t0 + (step - step0) * dt
         bad = coupled_accelerations(t, X, V, S, A, sys, scr)
-        code, info, rec = check_and_record(X, V, A, scr, step, every, rec, bad, ctl, out, t)
+        code, info, rec = check_and_record(X, V, A, wout, fout, n_bound, step, every, rec, bad, out, t)
         if code != OK:
             return t, step, rec, code, info
     return t, step, rec, OK, 0
@@ -85,6 +86,7 @@ def dbc_newmark_steps(X, V, S, A, Aprev, t0, dt, nsteps, step0, every, rec, out,
     """DBC by Newmark's average acceleration (γ = ½, β = ¼, implicit) on the whole state
     (:func:`newmark_iteration`); ``Aprev`` is not used (the signature of the other stepping kernels)."""
     scr = coupled_scratch(sys, S.shape[0], out.F.shape[1])
+    wout, fout, n_bound = scr.wout, scr.fout, ctl.n_bound
     n = X.shape[0]
     x_pr = np.zeros(n)
     v_pr = np.zeros(n)
@@ -102,7 +104,7 @@ def dbc_newmark_steps(X, V, S, A, Aprev, t0, dt, nsteps, step0, every, rec, out,
         stats[0] += it
         if it > stats[1]:
             stats[1] = it
-        code, info, rec = check_and_record(X, V, A, scr, step, every, rec, bad, ctl, out, t)
+        code, info, rec = check_and_record(X, V, A, wout, fout, n_bound, step, every, rec, bad, out, t)
         if code != OK:
             return t, step, rec, code, info
     return t, step, rec, OK, 0

@@ -20,6 +20,7 @@ def eft_steps(X, V, S, A, Aprev, t0, dt, nsteps, step0, every, rec, out, sys, ct
     """EFT: vehicle DOFs (after the nm modes) by Zhai, each mode by Newmark under its generalized contact
     force Q_j = q̈_j + ω_j² q_j + 2ζ_jω_j q̇_j, re-evaluated until it converges."""
     scr = coupled_scratch(sys, S.shape[0], out.F.shape[1])
+    wout, fout, n_bound = scr.wout, scr.fout, ctl.n_bound
     Sdot = scr.Sdot
     omega, zeta = sys.bridge.omega, sys.bridge.zeta
     nm = omega.shape[0]
@@ -48,7 +49,7 @@ def eft_steps(X, V, S, A, Aprev, t0, dt, nsteps, step0, every, rec, out, sys, ct
                     w = omega[j]
                     A[j] = newmark_sdof_acceleration(Q[j], w * w, 2.0 * zeta[j] * w, qp[j], vp[j], dt,
                                                      NEWMARK_BETA, NEWMARK_GAMMA)
-                newmark_correct(qp, vp, A, dt, NEWMARK_BETA, NEWMARK_GAMMA, X, V, 0, nm)
+                    newmark_correct(qp, vp, A, dt, NEWMARK_BETA, NEWMARK_GAMMA, X, V, j, j + 1)
                 bad = coupled_accelerations(t, X, V, S, A, sys, scr)
                 err = 0.0
                 mag = 1.0
@@ -69,7 +70,7 @@ def eft_steps(X, V, S, A, Aprev, t0, dt, nsteps, step0, every, rec, out, sys, ct
                 Aprev[j] = A[j]
         else:
             bad = coupled_accelerations(t, X, V, S, A, sys, scr)
-        code, info, rec = check_and_record(X, V, A, scr, step, every, rec, bad, ctl, out, t)
+        code, info, rec = check_and_record(X, V, A, wout, fout, n_bound, step, every, rec, bad, out, t)
         if code != OK:
             return t, step, rec, code, info
     return t, step, rec, OK, 0
