@@ -51,7 +51,7 @@ from numba import njit
 from scipy.interpolate import PchipInterpolator
 
 from wvb.contact.fastsim import FASTSIM_NX, FASTSIM_NY, fastsim_batch, fastsim_batch_grid  # noqa: F401
-from wvb.contact.kernel import LAW_KALKER_LINEAR, LAW_SHE, linear_creep_batch
+from wvb.contact.kernel import LAW_KALKER_LINEAR, LAW_SHE, creepages_batch, linear_creep_batch
 from wvb.contact.kalker_table import A_OVER_B_NODES, KALKER_TABLE, POISSON_NODES
 from wvb.contact.normal import _finite as _arr, _positive as _pos  # the shared input checks
 
@@ -355,11 +355,13 @@ def creepages(speed, rolling_radius, contact_angle, lateral_arm, nominal_radius,
     rd = _arr("roll_rate", roll_rate)
     pd = _arr("yaw_rate", yaw_rate)
     Om = V / r0 if spin_rate is None else _arr("spin_rate", spin_rate)
-    vx = V - Om * r - pd * l_
-    vy = yd + rd * r - Om * r * psi - _arr("rail_lateral_velocity", rail_lateral_velocity)
-    vz = zd + rd * l_ - _arr("rail_vertical_velocity", rail_vertical_velocity)
-    xi = vx / V
-    eta = (vy * np.cos(g) + vz * np.sin(g)) / V
-    phi = (pd * np.cos(g) - Om * np.sin(g)) / V
+    # relative to the rails, by the time loop's kernel (wvb.contact.kernel.wheel_creepages)
+    yd_rel = yd - _arr("rail_lateral_velocity", rail_lateral_velocity)
+    zd_rel = zd - _arr("rail_vertical_velocity", rail_vertical_velocity)
+    arrs = np.broadcast_arrays(V, Om, r, g, l_, psi, yd_rel, zd_rel, rd, pd)
+    flat = [np.ascontiguousarray(x, dtype=float).ravel() for x in arrs]
+    out = np.empty((flat[0].size, 3))
+    creepages_batch(*flat, out)
+    xi, eta, phi = (out[:, k].reshape(arrs[0].shape) for k in range(3))
     args = (speed, rolling_radius, contact_angle, lateral_arm, yaw, lateral_velocity, yaw_rate)
     return _out(xi, *args), _out(eta, *args), _out(phi, *args)

@@ -18,9 +18,9 @@ track roll φ_t added to δ_L and subtracted from δ_R.
 Creepages (:func:`wheel_creepages`): relative velocity of the wheel's material point at the contact
 (0, yc, −r) over V, in the contact frame (Garg & Dukkipati 1984, Wickens 2003), with the spin Ω about the
 axle (Ω = V/r0 in the time loop) and the signed contact angle γ = +δ_L, −δ_R:
-ξ = 1 − Ωr/V − yc ψ̇/V, η = [(ẏ_rel + r φ̇_rel − V ψ_rel) cos γ + (ż_rel + yc φ̇_rel) sin γ]/V,
-spin = (ψ̇ cos γ − Ω sin γ)/V. The yaw term is −Vψ, the rolling speed: Ωr to first order in r − r0 (the
-textbook linear form η = ẏ/V − ψ).
+ξ = 1 − Ωr/V − yc ψ̇/V, η = [(ẏ_rel + r φ̇_rel − Ω r ψ_rel) cos γ + (ż_rel + yc φ̇_rel) sin γ]/V,
+spin = (ψ̇ cos γ − Ω sin γ)/V. The yaw term −Ωrψ is the lateral part of the circumferential velocity Ωr of
+the wheel turned by ψ; for a centred wheelset (Ωr = V) it is the textbook linear form η = ẏ/V − ψ.
 Creep laws (``LAW_*``): Kalker linear, Shen–Hedrick–Elkins saturation of the linear forces, FASTSIM, tabulated
 FASTSIM (wvb.contact.fastsim_table).
 """
@@ -184,7 +184,7 @@ def wheel_creepages(speed, spin_rate, r, sin_g, cos_g, l, psi, yd, zd, phid, psi
     ẏ, ż [m/s], φ̇, ψ̇ [rad/s] of the wheelset relative to the rails."""
     inv_v = 1.0 / speed
     xi = 1.0 - spin_rate * r * inv_v - l * psid * inv_v
-    eta = ((yd + r * phid - speed * psi) * cos_g + (zd + l * phid) * sin_g) * inv_v
+    eta = ((yd + r * phid - spin_rate * r * psi) * cos_g + (zd + l * phid) * sin_g) * inv_v
     spin = (psid * cos_g - spin_rate * sin_g) * inv_v
     return xi, eta, spin
 
@@ -366,3 +366,12 @@ def linear_creep_batch(law, G, a, b, N, cx, cy, sp, C11, C22, C23, C33, mu, out)
         out[k, 0], out[k, 1], out[k, 2] = creep_linear(G, a[k], b[k], N[k], cx[k], cy[k], sp[k], C11[k], C22[k],
                                                        C23[k], C33[k], mu[k], law)
 
+
+@njit(cache=True)
+def creepages_batch(speed, spin_rate, r, gamma, l, psi, yd, zd, phid, psid, out):
+    """:func:`wheel_creepages` over flat arrays of contacts into out (n, 3) — the checked interface
+    :func:`wvb.contact.creep.creepages` runs this; γ the signed contact angle [rad]."""
+    for k in range(r.shape[0]):
+        out[k, 0], out[k, 1], out[k, 2] = wheel_creepages(speed[k], spin_rate[k], r[k], np.sin(gamma[k]),
+                                                          np.cos(gamma[k]), l[k], psi[k], yd[k], zd[k], phid[k],
+                                                          psid[k])
