@@ -170,6 +170,7 @@ def newmark_steps(X, V, A, t0, dt, n, step0, every, rec, Xo, Vo, Ao, Fo, to, sys
             rec += 1
     return t, step, rec, 0, it_max
 
+
 @dataclass
 class MovingLoadSystem:
     """Bridge modes + axles (moving forces or quarter-car sprung masses) on one track line.

@@ -100,7 +100,7 @@ def car_linear_forces(X, Vel, Q, lin):
 
 
 # fast-math without "nnan"/"ninf": the divergence checks must still see NaN and inf
-@njit(cache=True, fastmath={"contract", "reassoc", "nsz", "arcp"})
+@njit(cache=True, fastmath={"contract", "reassoc", "nsz", "arcp"}, inline="always")
 def element_forces(X, Vel, S, Q, Sdot, tr, fout):
     """Add suspension forces of the train ``tr`` (:class:`TrainKernel`) to Q: the linear components as
     −(K X + C Ẋ) (within cars by :func:`car_linear_forces`, between cars from the CSR matrices), the
