@@ -17,7 +17,7 @@ import scipy.io
 import scipy.sparse as sp
 
 from wvb.bridge.fe import FEModel
-from wvb.scenario import ScenarioError
+from wvb.schema import ScenarioError
 
 SCHEMA_VERSION = 1
 

@@ -8,10 +8,14 @@ Positions are relative to the front of the train [m].
 
 from __future__ import annotations
 
+from typing import TYPE_CHECKING
+
 import numpy as np
 
-from wvb.scenario import Train
 from wvb.solver.coupled import G_ACC as G
+
+if TYPE_CHECKING:  # the scenario's model, for the annotation only: builders do not import wvb.scenario
+    from wvb.scenario import Train
 
 
 def axle_layout(train: Train) -> dict[str, np.ndarray]:

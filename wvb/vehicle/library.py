@@ -8,7 +8,7 @@ from pathlib import Path
 
 from pydantic import ValidationError
 
-from wvb.schema import ScenarioError
+from wvb.schema import ScenarioError, did_you_mean, format_validation_error
 from wvb.vehicle.spec import VehicleSpec
 
 
@@ -19,15 +19,13 @@ def builtin_vehicles() -> list[str]:
 
 def load_vehicle(source: str | Path, base_dir: str | Path = ".", field: str = "vehicle") -> VehicleSpec:
     """A VehicleSpec from a built-in name or a TOML file (relative to ``base_dir``); ScenarioError naming ``field``."""
-    from wvb.scenario import _did_you_mean, format_validation_error
-
     names = builtin_vehicles()
     if str(source) in names:
         text = resources.files("wvb.vehicle.data").joinpath(f"{source}.toml").read_text()
     else:
         p = Path(base_dir) / str(source)
         if not p.is_file():
-            raise ScenarioError(f"{field}: unknown vehicle '{source}'{_did_you_mean(source, names)}; expected a "
+            raise ScenarioError(f"{field}: unknown vehicle '{source}'{did_you_mean(source, names)}; expected a "
                                 f"TOML file or one of {', '.join(names)}")
         text = p.read_text(encoding="utf-8")
     try:
