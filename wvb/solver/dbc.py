@@ -17,6 +17,17 @@ from wvb.solver.integrators import (NEWMARK_BETA, NEWMARK_GAMMA, newmark_correct
                                     zhai_update)
 
 
+@njit(cache=True, inline="always")
+def zhai_step(X, V, A, Aprev, S, Sdot, dt, ctl, step, first):
+    """Zhai's step on the state from index ``first`` (ψ = φ = 0 on the first step of a run, ``step`` = 0) and
+    explicit Euler on the damper states S from their rates Sdot."""
+    p = ctl.psi if step > 0 else 0.0
+    f = ctl.phi if step > 0 else 0.0
+    zhai_update(X, V, A, Aprev, dt, p, f, first)
+    for i in range(S.shape[0]):
+        S[i] += Sdot[i] * dt
+
+
 @njit(cache=True)
 def dbc_zhai_steps(X, V, S, A, Aprev, t0, dt, nsteps, step0, every, rec, out, sys, ctl, stats):
     """DBC by Zhai's explicit method on the whole state (the first step of a run: ψ = φ = 0); damper states
@@ -28,11 +39,7 @@ def dbc_zhai_steps(X, V, S, A, Aprev, t0, dt, nsteps, step0, every, rec, out, sy
     step = step0
     coupled_accelerations(t, X, V, S, A, sys, scr)
     for _ in range(nsteps):
-        p = ctl.psi if step > 0 else 0.0
-        f = ctl.phi if step > 0 else 0.0
-        zhai_update(X, V, A, Aprev, dt, p, f, 0)
-        for i in range(S.shape[0]):
-            S[i] += Sdot[i] * dt
+        zhai_step(X, V, A, Aprev, S, Sdot, dt, ctl, step, 0)
         step += 1
         t = t0 + (step - step0) * dt
         bad = coupled_accelerations(t, X, V, S, A, sys, scr)

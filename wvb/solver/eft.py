@@ -11,8 +11,9 @@ import numpy as np
 from numba import njit
 
 from wvb.solver.coupled import NOT_CONVERGED, OK, check_and_record, coupled_accelerations, coupled_scratch
+from wvb.solver.dbc import zhai_step
 from wvb.solver.integrators import (NEWMARK_BETA, NEWMARK_GAMMA, newmark_correct, newmark_predict,
-                                    newmark_sdof_acceleration, zhai_update)
+                                    newmark_sdof_acceleration)
 
 
 @njit(cache=True)
@@ -31,11 +32,7 @@ def eft_steps(X, V, S, A, Aprev, t0, dt, nsteps, step0, every, rec, out, sys, ct
     step = step0
     coupled_accelerations(t, X, V, S, A, sys, scr)
     for _ in range(nsteps):
-        p = ctl.psi if step > 0 else 0.0
-        f = ctl.phi if step > 0 else 0.0
-        zhai_update(X, V, A, Aprev, dt, p, f, nm)
-        for i in range(S.shape[0]):
-            S[i] += Sdot[i] * dt
+        zhai_step(X, V, A, Aprev, S, Sdot, dt, ctl, step, nm)  # the vehicle DOFs after the modes
         step += 1
         t = t0 + (step - step0) * dt
         if nm > 0:

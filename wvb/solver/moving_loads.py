@@ -80,6 +80,19 @@ def accelerations(t, X, V, A, F, sys, work):
                 A[j] -= work[1, j] * N
 
 
+@njit(cache=True, inline="always")
+def record(step, every, rec, t, X, V, A, F, Xo, Vo, Ao, Fo, to):
+    """Every ``every``-th step into row ``rec`` of the outputs; returns the next free row."""
+    if step % every == 0 and rec < to.shape[0]:
+        Xo[rec] = X
+        Vo[rec] = V
+        Ao[rec] = A
+        Fo[rec] = F
+        to[rec] = t
+        rec += 1
+    return rec
+
+
 @njit(cache=True)
 def zhai_steps(X, V, A, Aprev, t0, dt, n, step0, every, rec, Xo, Vo, Ao, Fo, to, sys, psi, phi):
     """Advance n steps of Zhai's explicit method (Zhai 1996) from (X, V, A, Aprev) at t0.
@@ -101,13 +114,7 @@ def zhai_steps(X, V, A, Aprev, t0, dt, n, step0, every, rec, Xo, Vo, Ao, Fo, to,
         accelerations(t, X, V, A, F, sys, work)
         if not np.all(np.isfinite(X)):
             return t, step, rec, 1
-        if step % every == 0 and rec < to.shape[0]:
-            Xo[rec] = X
-            Vo[rec] = V
-            Ao[rec] = A
-            Fo[rec] = F
-            to[rec] = t
-            rec += 1
+        rec = record(step, every, rec, t, X, V, A, F, Xo, Vo, Ao, Fo, to)
     return t, step, rec, 0
 
 
@@ -161,13 +168,7 @@ def newmark_steps(X, V, A, t0, dt, n, step0, every, rec, Xo, Vo, Ao, Fo, to, sys
             it_max = it
         newmark_correct(Xp, Vp, A, dt, beta, gamma, X, V, 0, nx)
         step += 1
-        if step % every == 0 and rec < to.shape[0]:
-            Xo[rec] = X
-            Vo[rec] = V
-            Ao[rec] = A
-            Fo[rec] = F
-            to[rec] = t
-            rec += 1
+        rec = record(step, every, rec, t, X, V, A, F, Xo, Vo, Ao, Fo, to)
     return t, step, rec, 0, it_max
 
 
