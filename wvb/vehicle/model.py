@@ -397,16 +397,21 @@ def linear_matrices(el_rows, comps, n: int, car_dof: list, body_rows=None) -> di
 
 
 def suspension_forces(tr: TrainArrays, X: np.ndarray, V: np.ndarray, F: np.ndarray) -> np.ndarray:
-    """All component forces (n_t, n_comp): the kernel's nonlinear ones from F, the linear ones k e + c ė."""
+    """All component forces (n_t, n_comp) [N or N m]: the kernel's nonlinear ones from F, the linear ones
+    k e + c ė with the elongation e = X G (X, V (n_t, n_state) [m, rad, m/s, rad/s]); one sparse product for
+    all linear components."""
+    import scipy.sparse as sp
+
     out = np.array(F, float, copy=True)
-    for c in range(len(tr.comp_el)):
-        if tr.comp_law[c] != LINEAR:
-            continue
-        e = tr.comp_el[c]
-        idx = tr.el_idx[e]
-        g = tr.el_G[e, tr.comp_axis[c]][idx >= 0]
-        i = idx[idx >= 0]
-        out[:, c] = tr.comp_par[c, 0] * (X[:, i] @ g) + tr.comp_par[c, 1] * (V[:, i] @ g)
+    lin = np.flatnonzero(tr.comp_law == LINEAR)
+    if not lin.size:
+        return out
+    idx = tr.el_idx[tr.comp_el[lin]]  # (nl, 12) state indices of each component's element
+    g = tr.el_G[tr.comp_el[lin], tr.comp_axis[lin]]  # (nl, 12) its elongation's row
+    keep = idx >= 0
+    col = np.broadcast_to(np.arange(lin.size)[:, None], idx.shape)[keep]
+    G = sp.csc_matrix((g[keep], (idx[keep], col)), shape=(X.shape[1], lin.size))
+    out[:, lin] = tr.comp_par[lin, 0] * (G.T @ X.T).T + tr.comp_par[lin, 1] * (G.T @ V.T).T
     return out
 
 

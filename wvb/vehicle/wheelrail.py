@@ -37,6 +37,11 @@ def conical_contact(r0: float, conicity: float, half_gauge: float, hertz_k: floa
                         half_gauge=half_gauge)
 
 
+#: kernel tables already built in this process, by their geometry's content (the runs of a sweep worker share
+#: one wheel–rail pair; each table takes ~0.3 s of exact Hertz solutions)
+_KERNEL_TABLES: dict = {}
+
+
 def kernel_table_from_geometry(geo, youngs_modulus: float, poisson: float) -> np.ndarray:
     """The kernel's contact table (ny, N_COLS) from the contact geometry of real profiles: a
     :class:`~wvb.contact.elastic.ContactPoints` (tread and flange point per wheel) or a rigid
@@ -47,6 +52,20 @@ def kernel_table_from_geometry(geo, youngs_modulus: float, poisson: float) -> np
     B = (k_wy + k_ry)/2 (Hertz; wvb.contact.normal), Kalker's coefficients at that a/b (wvb.contact.creep).
     A conformal contact (B ≤ 0) is clamped to B = 0.05 A, the flattest ellipse Hertz is used for here.
     """
+    import hashlib
+
+    key = (type(geo).__name__, hashlib.sha256(np.ascontiguousarray(geo.y).tobytes()
+                                              + np.ascontiguousarray(geo.data).tobytes()).hexdigest(),
+           float(youngs_modulus), float(poisson))
+    if key not in _KERNEL_TABLES:
+        if len(_KERNEL_TABLES) > 8:
+            _KERNEL_TABLES.clear()
+        _KERNEL_TABLES[key] = _kernel_table(geo, youngs_modulus, poisson)
+    return _KERNEL_TABLES[key].copy()
+
+
+def _kernel_table(geo, youngs_modulus: float, poisson: float) -> np.ndarray:
+    """:func:`kernel_table_from_geometry`, built."""
     from wvb.contact import effective_modulus, hertz_ellipse, kalker_coefficients
     from wvb.contact.elastic import ContactPoints
 
