@@ -17,6 +17,10 @@ def builtin_vehicles() -> list[str]:
     return sorted(p.name[:-5] for p in resources.files("wvb.vehicle.data").iterdir() if p.name.endswith(".toml"))
 
 
+#: vehicle specs already validated in this process, by the text of their file
+_VALIDATED: dict[str, VehicleSpec] = {}
+
+
 def load_vehicle(source: str | Path, base_dir: str | Path = ".", field: str = "vehicle") -> VehicleSpec:
     """A VehicleSpec from a built-in name or a TOML file (relative to ``base_dir``, the scenario's folder);
     ScenarioError naming ``field`` for an unknown name, a file that cannot be read (a folder, no permission,
@@ -31,9 +35,15 @@ def load_vehicle(source: str | Path, base_dir: str | Path = ".", field: str = "v
                                 f"TOML file or one of {', '.join(names)}")
         p = inputfiles.resolve(source, base_dir, field, expected="a vehicle TOML file")
         text = inputfiles.read_text(p, field, shown=str(source))
+    if text in _VALIDATED:  # a train of eight cars reads the same two files eight times each
+        return _VALIDATED[text].model_copy(deep=True)
     data = inputfiles.parse_toml(text, field, file=str(source))
     try:
-        return VehicleSpec.model_validate(data)
+        spec = VehicleSpec.model_validate(data)
+        if len(_VALIDATED) > 64:
+            _VALIDATED.clear()
+        _VALIDATED[text] = spec
+        return spec.model_copy(deep=True)
     except ValidationError as exc:
         msg = format_validation_error(exc, root=VehicleSpec)
         raise ScenarioError(f"{field} '{source}': {msg}") from None
