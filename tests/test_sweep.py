@@ -311,6 +311,13 @@ def test_sweep_pool_uses_the_initializer(tmp_path, monkeypatch, capsys):
         def map(self, fn, items):
             return map(fn, items)
 
+        def submit(self, fn, *a):
+            seen["submitted"] = seen.get("submitted", 0) + 1
+            seen["env_at_submit"] = {k: os.environ.get(k) for k in wvb.sweep.THREAD_VARIABLES}
+
+        def shutdown(self, wait=True, cancel_futures=False):
+            pass
+
     monkeypatch.setattr(wvb.sweep, "ProcessPoolExecutor", Pool)
     assert _run_cli(["run", str(_sweep(tmp_path)), "--out", str(tmp_path / "res"), "--workers", "2", "--quiet"],
                     capsys)[0] == 0
@@ -319,6 +326,8 @@ def test_sweep_pool_uses_the_initializer(tmp_path, monkeypatch, capsys):
     n = str(max(1, (os.cpu_count() or 1) // 2))
     assert seen["env"] == {"NUMBA_NUM_THREADS": n, "OMP_NUM_THREADS": n, "OPENBLAS_NUM_THREADS": n,
                            "MKL_NUM_THREADS": "7"}
+    # every worker started up front (one warm-up task each), the thread counts set while they start
+    assert seen["submitted"] == 2 and seen["env_at_submit"] == seen["env"]
     assert "NUMBA_NUM_THREADS" not in os.environ and os.environ["MKL_NUM_THREADS"] == "7"
     assert wvb.sweep.threads_per_worker(3, 2) == 1 and wvb.sweep.threads_per_worker(2, 16) == 8
     assert re.fullmatch(r"\d+", (tmp_path / "res" / LOCK_NAME).read_text().strip())

@@ -196,11 +196,12 @@ def cmd_run(args) -> int:
     from wvb.budget import check_run_size
     from wvb.results import remove_stale_parts, write_netcdf
     from wvb.scenario import ScenarioError
-    from wvb.simulation import summary_lines
 
     sc = wvb.load_scenario(args.scenario)
     if sc.sweep is not None and not args.no_sweep:
         return cmd_run_sweep(sc, args)
+    from wvb.simulation import summary_lines
+
     out = _out_path(args, sc, ".nc")
     if out.suffix not in (".nc", ".nc4"):
         raise ScenarioError(f"--out: must be a NetCDF file name ending in .nc, got '{out}'")
@@ -245,29 +246,38 @@ def cmd_run_sweep(sc, args) -> int:
     Everything is checked before the folder is created (``--out``, names, speeds, each run's size); the
     folder stays locked until the summary is written, and the summary covers this invocation's runs only
     (those run now and those skipped as done), not whatever else is in the folder."""
+    import contextlib
+    import os
     import time
 
-    from wvb.post.report import case_study_report
-    from wvb.results import remove_stale_parts
     from wvb.scenario import ScenarioError
-    from wvb.sweep import SKIPPED, locked, plan, run_jobs
+    from wvb.sweep import SKIPPED, locked, plan, run_jobs, worker_pool
 
     outdir = _out_path(args, sc, "")
     if outdir.suffix in (".nc", ".nc4"):
         raise ScenarioError(f"--out: a scenario with a [sweep] writes a folder, got the file name '{outdir}'")
     _check_out(outdir, folder=True)
-    jobs = plan(sc, outdir, args.force)
     t0 = time.perf_counter()
-    with locked(outdir):
-        remove_stale_parts(outdir)
-        digests = {}
-        runs = run_jobs(jobs, workers=args.workers, force=args.force, digests=digests, meanwhile=_report_imports)
-        wall = time.perf_counter() - t0
-        failed = [r for r in runs if r[2] not in ("completed", SKIPPED)]
-        if not args.quiet:
-            for label, path, status, msg, w in runs:
-                print(f"{label:<34} {status:<14} {w:7.1f} s  {path}" + (f"  ({msg})" if msg else ""))
-        report = case_study_report(outdir, [r[1] for r in runs if r[2] in ("completed", SKIPPED)], digests)
+    workers = args.workers or os.cpu_count() or 1
+    # the workers start (and import) while this process plans and checks the runs
+    with worker_pool(workers) if workers > 1 else contextlib.nullcontext() as pool:
+        jobs = plan(sc, outdir, args.force)
+        with locked(outdir):
+            from wvb.post.report import case_study_report
+            from wvb.results import remove_stale_parts
+
+            remove_stale_parts(outdir)
+            digests = {}
+            runs = run_jobs(jobs, workers=workers, force=args.force, digests=digests, meanwhile=_report_imports,
+                            pool=pool)
+            wall = time.perf_counter() - t0
+            if pool is not None:
+                pool.shutdown()  # idle now; the report needs no workers
+            failed = [r for r in runs if r[2] not in ("completed", SKIPPED)]
+            if not args.quiet:
+                for label, path, status, msg, w in runs:
+                    print(f"{label:<34} {status:<14} {w:7.1f} s  {path}" + (f"  ({msg})" if msg else ""))
+            report = case_study_report(outdir, [r[1] for r in runs if r[2] in ("completed", SKIPPED)], digests)
     if not args.quiet:
         print(report)
         n_skip = sum(r[2] == SKIPPED for r in runs)

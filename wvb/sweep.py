@@ -262,12 +262,13 @@ def _done(job: Job) -> tuple[bool, str]:
 
 
 def run_jobs(jobs: list[Job], workers: int | None = None, force: bool = False,
-             digests: dict | None = None, meanwhile=None) -> list[tuple[str, str, str, str, float]]:
+             digests: dict | None = None, meanwhile=None, pool=None) -> list[tuple[str, str, str, str, float]]:
     """Run the jobs (those done already are skipped unless ``force``); returns (label, path, status, message,
     wall time [s]) in the jobs' order, status :data:`SKIPPED` for a skipped one. ``digests``: a dict that
     receives, by label, the report's part of each completed run (:func:`wvb.post.report.run_digest`), made
     by the worker that ran it. ``meanwhile``: called in this process once the workers have their runs (what
-    the caller needs afterwards, e.g. the report's imports, done while this process would only wait)."""
+    the caller needs afterwards, e.g. the report's imports, done while this process would only wait).
+    ``pool``: a :func:`worker_pool` started already (its workers are used whatever ``workers`` says)."""
     results, todo = {}, []
     for job in jobs:
         done, note = (False, "redone (--force)") if force and job.path.exists() else _done(job)
@@ -299,14 +300,11 @@ def run_jobs(jobs: list[Job], workers: int | None = None, force: bool = False,
 
                 shutil.rmtree(seed_folder(store, seed), ignore_errors=True)
 
-        if workers <= 1 or len(todo) <= 1:
+        if pool is None and (workers <= 1 or len(todo) <= 1):
             for r in map(_run_one, todo):
                 collect(r)
         else:
-            # fresh interpreters ("spawn"): forking a process that already runs OpenMP or BLAS threads is unsafe
-            with worker_threads(workers), ProcessPoolExecutor(
-                    max_workers=workers, mp_context=multiprocessing.get_context("spawn"),
-                    initializer=die_with_parent, initargs=(os.getpid(),)) as ex:
+            with contextlib.nullcontext(pool) if pool is not None else worker_pool(workers) as ex:
                 done = ex.map(_run_one, todo)  # every run submitted
                 if meanwhile is not None:
                     try:
@@ -318,6 +316,44 @@ def run_jobs(jobs: list[Job], workers: int | None = None, force: bool = False,
     if digests is not None:
         digests.update((label, r[5]) for label, r in results.items() if r[5] is not None)
     return [results[j.label][:5] for j in jobs]
+
+
+def _warm_up() -> None:
+    """A new worker's first task: import what a run needs (~1.2 s), while the main process still plans."""
+    import wvb.results  # noqa: F401
+    import wvb.simulation  # noqa: F401
+
+
+@contextlib.contextmanager
+def worker_pool(workers: int):
+    """A pool of ``workers`` fresh interpreters ("spawn": forking a process that already runs OpenMP or BLAS
+    threads is unsafe), every one started now and importing what a run needs (:func:`_warm_up`) while the
+    caller goes on, with :func:`worker_threads` threads each; they die with this process
+    (:func:`die_with_parent`). Left by an exception (bad input found while the workers start), the workers
+    are ended at once instead of being waited for."""
+    with worker_threads(workers):
+        ex = ProcessPoolExecutor(max_workers=workers, mp_context=multiprocessing.get_context("spawn"),
+                                 initializer=die_with_parent, initargs=(os.getpid(),))
+        try:
+            for _ in range(workers):  # the pool starts a worker per task submitted while it has fewer
+                ex.submit(_warm_up)
+        except BaseException:
+            _end(ex)
+            raise
+    try:
+        yield ex
+    except BaseException:
+        _end(ex)
+        raise
+    ex.shutdown(wait=True)
+
+
+def _end(ex) -> None:
+    """Stop a pool without waiting for its workers' current tasks."""
+    procs = list(getattr(ex, "_processes", {}).values())  # the executor exposes no other handle on them
+    ex.shutdown(wait=False, cancel_futures=True)
+    for p in procs:
+        p.terminate()
 
 
 THREAD_VARIABLES = ("NUMBA_NUM_THREADS", "OMP_NUM_THREADS", "OPENBLAS_NUM_THREADS", "MKL_NUM_THREADS")
