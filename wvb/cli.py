@@ -272,7 +272,7 @@ def cmd_run_sweep(sc, args) -> int:
                             pool=pool)
             wall = time.perf_counter() - t0
             if pool is not None:
-                pool.shutdown()  # idle now; the report needs no workers
+                pool.shutdown(wait=False)  # idle now: they exit while the report is made
             failed = [r for r in runs if r[2] not in ("completed", SKIPPED)]
             if not args.quiet:
                 for label, path, status, msg, w in runs:

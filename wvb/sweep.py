@@ -319,7 +319,13 @@ def run_jobs(jobs: list[Job], workers: int | None = None, force: bool = False,
 
 
 def _warm_up() -> None:
-    """A new worker's first task: import what a run needs (~1.2 s), while the main process still plans."""
+    """A new worker's first task: import what a run, its file and its part of the report need (~2.5 s,
+    scipy.signal and h5netcdf included), while the main process still plans."""
+    import h5netcdf  # noqa: F401
+
+    import wvb.post.assessment  # noqa: F401
+    import wvb.post.casestudy  # noqa: F401
+    import wvb.post.report  # noqa: F401
     import wvb.results  # noqa: F401
     import wvb.simulation  # noqa: F401
 

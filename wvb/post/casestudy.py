@@ -12,7 +12,6 @@ from pathlib import Path
 
 import numpy as np
 
-from wvb.post.plots import plt, save_figure
 
 # paper ranges (REFERENCE-DATA §1), read from its figures
 PAPER = {
@@ -106,6 +105,8 @@ def figures(results: dict, outdir: str | Path, tab: dict | None = None) -> list[
     """Write Figs. 8–13 like the paper's into ``outdir``; returns the file paths. ``tab``: the sweep's
     :func:`table` when ``results`` holds only the run whose histories are drawn (the first windward run at
     the highest speed, else the first run)."""
+    from wvb.post.plots import plt, save_figure  # here: the sweep's workers use the maxima only, not pyplot
+
     outdir = Path(outdir)
     tab = tab if tab is not None else table(results)
     speeds = sorted({k[1] for k in tab})
