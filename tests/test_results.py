@@ -19,7 +19,8 @@ def _ds(nt=5000):
 def test_time_histories_are_float32_the_rest_as_computed(tmp_path):
     ds = _ds()
     enc = netcdf_encoding(ds)
-    assert set(enc) == {"force"} and enc["force"]["dtype"] == "float32" and enc["force"]["zlib"]
+    assert set(enc) == {"force", "flag"} and enc["force"]["dtype"] == "float32" and enc["force"]["zlib"]
+    assert "dtype" not in enc["flag"] and enc["flag"]["zlib"]  # a flag keeps its type, deflated
     assert enc["force"]["chunksizes"] == (4, 5000)  # the other dimensions whole, time in one chunk here
     back = read_results(write_netcdf(ds, tmp_path / "r.nc"))
     assert back.force.dtype == np.float32 and back.flag.dtype == np.int8

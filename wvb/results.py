@@ -58,8 +58,9 @@ CHUNK_VALUES = 262144
 def netcdf_encoding(ds: xr.Dataset) -> dict:
     """How each data variable is stored: a floating-point time history (a variable with a ``time``
     dimension) as float32, byte-shuffled and deflated (zlib level 1), in chunks along time of at most
-    :data:`CHUNK_VALUES` values that span its other dimensions whole; everything else (coordinates, static
-    values) as it is.
+    :data:`CHUNK_VALUES` values that span its other dimensions whole; an integer time history (a flag) in its
+    own type, shuffled, deflated and chunked the same way; everything else (coordinates, static values) as
+    it is.
 
     This holds for every file written through :func:`write_netcdf`: run results, and the wind fields and
     responses of ``wvb wind``. float32 keeps 24 significant bits, a relative rounding error of at most 6e-8: for the largest values
@@ -68,12 +69,14 @@ def netcdf_encoding(ds: xr.Dataset) -> dict:
     float64 and only stored rounded."""
     enc = {}
     for name, v in ds.data_vars.items():
-        if "time" not in v.dims or v.dtype.kind != "f" or v.size == 0:
+        if "time" not in v.dims or v.dtype.kind not in "fiub" or v.size == 0:
             continue
         other = max(1, v.size // max(1, v.sizes["time"]))
         chunks = tuple(max(1, min(v.sizes["time"], CHUNK_VALUES // other)) if d == "time" else v.sizes[d]
                        for d in v.dims)
-        enc[name] = {"dtype": "float32", "zlib": True, "complevel": 1, "shuffle": True, "chunksizes": chunks}
+        enc[name] = {"zlib": True, "complevel": 1, "shuffle": True, "chunksizes": chunks}
+        if v.dtype.kind == "f":
+            enc[name]["dtype"] = "float32"
     return enc
 
 
@@ -82,7 +85,8 @@ def as_stored(ds: xr.Dataset) -> xr.Dataset:
     is computed from it equals what is computed from the file read back."""
     out = ds.copy()
     for name, enc in netcdf_encoding(ds).items():
-        out[name] = ds[name].astype(enc["dtype"])
+        if "dtype" in enc:
+            out[name] = ds[name].astype(enc["dtype"])
     return out
 
 

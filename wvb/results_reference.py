@@ -371,7 +371,8 @@ def render(runs: dict[str, dict], cfgs: list[Config] | None = None) -> str:
          "SI units throughout; axes x along the bridge in the direction of travel, y to the left, z up "
          "(see §4 of [the architecture](architecture.md)). Time histories are computed in float64 and stored as "
          "float32 (relative rounding at most 6e-8), byte-shuffled and deflated (zlib level 1), in chunks along "
-         "time (`wvb.results.netcdf_encoding`); their `dtype` below is the stored one.", "",
+         "time (`wvb.results.netcdf_encoding`; integer flags keep their type, deflated too); their `dtype` below "
+         "is the stored one.", "",
          "## Runs", "",
          "Each built-in scenario without its `[sweep]`, and variants of them for the code paths that no built-in "
          f"takes. Multibody runs are cut to {SHORT_S:g} s (`analysis.duration`), the others to at most 1 s, and "
