@@ -278,8 +278,10 @@ def run_jobs(jobs: list[Job], workers: int | None = None, force: bool = False,
             todo.append((job, force, note, digests is not None))
     workers = workers or min(len(todo), os.cpu_count() or 1)
     # the runs of one seed use one wind field: run them one after the other (seed-major), share the field
-    # while they go and drop it when they are done; with one run per seed there is nothing to share
-    todo.sort(key=lambda t: t[0].seed)
+    # while they go and drop it when they are done; with one run per seed there is nothing to share. Within
+    # a seed the slowest train first: its run is the longest (the same route), and the longest first leaves
+    # the least for one worker alone at the end
+    todo.sort(key=lambda t: (t[0].seed, t[0].speed_kmh))
     left, seed_of = {}, {}
     for t in todo:
         left[t[0].seed] = left.get(t[0].seed, 0) + 1
