@@ -271,13 +271,13 @@ def cmd_run_sweep(sc, args) -> int:
             runs = run_jobs(jobs, workers=workers, force=args.force, digests=digests, meanwhile=_report_imports,
                             pool=pool)
             wall = time.perf_counter() - t0
-            if pool is not None:
-                pool.shutdown(wait=False)  # idle now: they exit while the report is made
             failed = [r for r in runs if r[2] not in ("completed", SKIPPED)]
             if not args.quiet:
                 for label, path, status, msg, w in runs:
                     print(f"{label:<34} {status:<14} {w:7.1f} s  {path}" + (f"  ({msg})" if msg else ""))
-            report = case_study_report(outdir, [r[1] for r in runs if r[2] in ("completed", SKIPPED)], digests)
+            # the idle workers draw some of the figures
+            report = case_study_report(outdir, [r[1] for r in runs if r[2] in ("completed", SKIPPED)], digests,
+                                       pool=pool)
     if not args.quiet:
         print(report)
         n_skip = sum(r[2] == SKIPPED for r in runs)

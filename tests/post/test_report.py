@@ -12,13 +12,17 @@ from wvb.post.report import case_study_report
 from wvb.scenario import builtin_text
 
 
-@pytest.mark.parametrize("text,extra", [("vehicle-bridge", "seeds = 2\n"), (None, "")])
-def test_the_report_from_digests_is_the_report_from_files(tmp_path, capsys, text, extra):
+@pytest.mark.parametrize("text,extra,workers", [("vehicle-bridge", "seeds = 2\n", "1"), (None, "", "1"),
+                                                ("vehicle-bridge", "", "2")])
+def test_the_report_from_digests_is_the_report_from_files(tmp_path, capsys, text, extra, workers):
     """One multibody car over two seeds (records, maxima, statistics, figures), and axle loads (the deck
-    maxima only): the CLI's report, made from the workers' digests, equals the one made from the files."""
+    maxima only): the CLI's report, made from the workers' digests, equals the one made from the files;
+    with two workers, which also draw some of its figures, byte for byte too."""
     res = tmp_path / "res"
     path = _sweep(tmp_path, (200.0, 250.0), text=builtin_text(text) if text else None, extra=extra)
-    rc, out, err = _run_cli(_argv(path, res, "--quiet"), capsys)
+    argv = _argv(path, res, "--quiet")
+    argv[argv.index("--workers") + 1] = workers
+    rc, out, err = _run_cli(argv, capsys)
     assert rc == 0, err
     again = tmp_path / "again"
     again.mkdir()

@@ -70,14 +70,26 @@ def _unit_text(unit) -> str:
     return "" if unit in (None, "", "1") else str(unit)
 
 
-def index_vs_speed_figures(records: list[dict], outdir) -> list[Path]:
+def index_vs_speed_figures(records: list[dict], outdir, pool=None) -> list[Path]:
     """One PNG per (code, index) (not raw, not en1990) in ``outdir``, ``index_<code>_<slug>.png``: the worst
     car's value against train speed [km/h], one series per track; with several seeds the mean of the per-seed
-    worst and its min–max band; the (smallest) limit as a dashed red line. Returns the paths written."""
+    worst and its min–max band; the (smallest) limit as a dashed red line. Returns the paths written.
+    ``pool``: a process pool (a sweep's workers) that draws the second half of them meanwhile."""
     outdir = Path(outdir)
     outdir.mkdir(parents=True, exist_ok=True)
     keys = list(dict.fromkeys((r.get("code"), r.get("index")) for r in records
                               if r.get("code") not in NO_FIGURE_CODES))
+    if pool is None or len(keys) < 4:
+        return _index_figures(records, keys, outdir)
+    half = len(keys) // 2
+    theirs = set(keys[half:])
+    later = pool.submit(_index_figures, [r for r in records if (r.get("code"), r.get("index")) in theirs],
+                        keys[half:], outdir)
+    return _index_figures(records, keys[:half], outdir) + later.result()
+
+
+def _index_figures(records: list[dict], keys: list[tuple], outdir: Path) -> list[Path]:
+    """:func:`index_vs_speed_figures` of the (code, index) ``keys``."""
     paths = []
     for code, index in keys:
         data = worst_per_track_speed(records, code, index)

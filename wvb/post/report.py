@@ -70,10 +70,11 @@ def _open_loaded(path):
     return ds
 
 
-def case_study_report(outdir: str | Path, files: list[str], digests: dict | None = None) -> str:
+def case_study_report(outdir: str | Path, files: list[str], digests: dict | None = None, pool=None) -> str:
     """Figures (Figs. 8–13 like the paper's) and a summary table written to ``outdir``; returns the text.
     ``files``: the runs to report (those of this invocation, never the folder's other files); ``digests``:
-    the :func:`run_digest` of those runs already made, by label (the others are read from their files)."""
+    the :func:`run_digest` of those runs already made, by label (the others are read from their files);
+    ``pool``: a process pool (the sweep's workers, idle now) that draws some of the figures meanwhile."""
     outdir = Path(outdir)
     paths = {Path(f).stem: f for f in files}
     digests = dict(digests or {})
@@ -83,13 +84,25 @@ def case_study_report(outdir: str | Path, files: list[str], digests: dict | None
             if label not in digests:
                 opened[label] = _open_loaded(f)
                 digests[label] = run_digest(opened[label], label)
-        return _report(outdir, [digests[label] for label in paths], paths, opened)
+        return _report(outdir, [digests[label] for label in paths], paths, opened, pool)
     finally:
         for ds in opened.values():
             ds.close()
 
 
-def _report(outdir: Path, digests: list[dict], paths: dict, opened: dict) -> str:
+def _history_figures(path: str, outdir: Path, tab: dict) -> list[Path]:
+    """The case-study figures of the run in ``path`` (its histories) and of ``tab`` (the sweep's maxima), in a
+    pool's worker."""
+    from wvb.post import casestudy
+
+    ds = _open_loaded(path)
+    try:
+        return casestudy.figures({Path(path).stem: ds}, outdir, tab)
+    finally:
+        ds.close()
+
+
+def _report(outdir: Path, digests: list[dict], paths: dict, opened: dict, pool=None) -> str:
     from wvb.post import casestudy
 
     if not digests:
@@ -104,9 +117,12 @@ def _report(outdir: Path, digests: list[dict], paths: dict, opened: dict) -> str
         top = max(v for _, v in tab)
         ref = next((d["label"] for d in digests if (d["track"], d["speed_kmh"]) == ("windward", top)),
                    digests[0]["label"])
-        if ref not in opened:
-            opened[ref] = _open_loaded(paths[ref])
-        figs = casestudy.figures({ref: opened[ref]}, outdir, tab)
+        if pool is not None and ref not in opened:  # drawn by a worker while this process draws the rest
+            figs = pool.submit(_history_figures, paths[ref], outdir, tab)
+        else:
+            if ref not in opened:
+                opened[ref] = _open_loaded(paths[ref])
+            figs = casestudy.figures({ref: opened[ref]}, outdir, tab)
         keys = list(next(iter(tab.values())).keys())
         lines += ["maxima per run (motor cars while on the bridge; first span mid-span):",
                   f"{'track':<10}{'km/h':>6}" + "".join(f"{k:>26}" for k in keys)]
@@ -130,20 +146,25 @@ def _report(outdir: Path, digests: list[dict], paths: dict, opened: dict) -> str
             lines.append(format_records([r for r in records if r["run"] == label]))
         lines.append(f"\nwhole-record indices (raw peaks unless stated), {label}:")
         lines.append(d["summary"])
-    if figs:
-        lines.append("figures: " + ", ".join(p.name for p in figs))
-    text = "\n".join(lines)
+    index_figs = []
     if records:
         from wvb.post.html_report import index_vs_speed_figures, write_html_report
 
         atomic_write_text(outdir / "summary.json", json.dumps(records, indent=1, allow_nan=True) + "\n")
         if stats:
             atomic_write_text(outdir / "statistics.json", json.dumps(stats, indent=1, allow_nan=True) + "\n")
-        figs += index_vs_speed_figures(records, outdir)
+        index_figs = index_vs_speed_figures(records, outdir, pool)
+    if not isinstance(figs, list):  # drawn by the worker
+        figs = figs.result()
+    if figs:
+        lines.append("figures: " + ", ".join(p.name for p in figs))
+    text = "\n".join(lines)
+    if records:
         first = digests[0]
         write_html_report(outdir / "report.html", title=f"wvb: {first['scenario_name']}",
-                          summary_text=text, records=records, seed_stats=worst_statistics(stats), figures=figs,
-                          runs=[d["row"] for d in digests], scenario_text=first["scenario"])
+                          summary_text=text, records=records, seed_stats=worst_statistics(stats),
+                          figures=figs + index_figs, runs=[d["row"] for d in digests],
+                          scenario_text=first["scenario"])
     atomic_write_text(outdir / "summary.txt", text + "\n")
     return text
 
