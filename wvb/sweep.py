@@ -337,8 +337,8 @@ def worker_pool(workers: int):
     """A pool of ``workers`` fresh interpreters ("spawn": forking a process that already runs OpenMP or BLAS
     threads is unsafe), every one started now and importing what a run needs (:func:`_warm_up`) while the
     caller goes on, with :func:`worker_threads` threads each; they die with this process
-    (:func:`die_with_parent`). Left by an exception (bad input found while the workers start), the workers
-    are ended at once instead of being waited for."""
+    (:func:`die_with_parent`). On leaving, the workers are ended at once instead of being waited for
+    (:func:`_end`): idle, or, when left by an exception (bad input found while they start), in their task."""
     with worker_threads(workers):
         ex = ProcessPoolExecutor(max_workers=workers, mp_context=multiprocessing.get_context("spawn"),
                                  initializer=die_with_parent, initargs=(os.getpid(),))
@@ -350,14 +350,14 @@ def worker_pool(workers: int):
             raise
     try:
         yield ex
-    except BaseException:
+    finally:
         _end(ex)
-        raise
-    ex.shutdown(wait=True)
 
 
 def _end(ex) -> None:
-    """Stop a pool without waiting for its workers' current tasks."""
+    """Stop a pool without waiting for its workers: their current tasks (when the caller leaves by an
+    exception), or their exit once idle (an interpreter with numba takes ~0.6 s to tear down, and an idle
+    worker holds nothing unwritten: each run's file is complete when its task returns)."""
     procs = list(getattr(ex, "_processes", {}).values())  # the executor exposes no other handle on them
     ex.shutdown(wait=False, cancel_futures=True)
     for p in procs:
