@@ -309,18 +309,29 @@ def test_sweep_pool_uses_the_initializer(tmp_path, monkeypatch, capsys):
             return False
 
         def map(self, fn, items):
+            seen["tasks"] = items = list(items)
             return map(fn, items)
 
         def submit(self, fn, *a):
+            from concurrent.futures import Future
+
             seen["submitted"] = seen.get("submitted", 0) + 1
             seen["env_at_submit"] = {k: os.environ.get(k) for k in wvb.sweep.THREAD_VARIABLES}
+            f = Future()
+            f.set_result(fn(*a))
+            return f
 
         def shutdown(self, wait=True, cancel_futures=False):
             pass
 
     monkeypatch.setattr(wvb.sweep, "ProcessPoolExecutor", Pool)
-    assert _run_cli(["run", str(_sweep(tmp_path)), "--out", str(tmp_path / "res"), "--workers", "2", "--quiet"],
+    path = _sweep(tmp_path, speeds=(250.0, 160.0, 200.0))
+    assert _run_cli(["run", str(path), "--out", str(tmp_path / "res"), "--workers", "2", "--quiet"],
                     capsys)[0] == 0
+    # the slowest train first (the longest run); the runs of the seed get the store of its shared field,
+    # which a worker started before it existed cannot have in its environment
+    assert [t[0].speed_kmh for t in seen["tasks"]] == [160.0, 200.0, 250.0]
+    assert all(t[-1] == str(tmp_path / "res" / wvb.sweep.FIELDS_NAME) for t in seen["tasks"])
     assert seen["initializer"] is wvb.sweep.die_with_parent and seen["initargs"] == (os.getpid(),)
     # workers x threads <= cores while the workers start, and the parent's environment restored after
     n = str(max(1, (os.cpu_count() or 1) // 2))
@@ -328,6 +339,10 @@ def test_sweep_pool_uses_the_initializer(tmp_path, monkeypatch, capsys):
                            "MKL_NUM_THREADS": "7"}
     # every worker started up front (one warm-up task each), the thread counts set while they start
     assert seen["submitted"] == 2 and seen["env_at_submit"] == seen["env"]
+    (tmp_path / "one").mkdir()
+    one = _sweep(tmp_path / "one", speeds=(160.0,))
+    assert _run_cli(["run", str(one), "--out", str(tmp_path / "r1"), "--workers", "2", "--quiet"], capsys)[0] == 0
+    assert seen["submitted"] == 2  # one run: no pool started (no more workers than runs)
     assert "NUMBA_NUM_THREADS" not in os.environ and os.environ["MKL_NUM_THREADS"] == "7"
     assert wvb.sweep.threads_per_worker(3, 2) == 1 and wvb.sweep.threads_per_worker(2, 16) == 8
     assert re.fullmatch(r"\d+", (tmp_path / "res" / LOCK_NAME).read_text().strip())
@@ -355,6 +370,45 @@ def test_the_runs_of_a_sweep_share_one_wind_field(tmp_path, capsys, monkeypatch)
                 assert ds[name].dtype == "float32"
                 assert (ds[name].values == alone[name].values.astype("float32")).all(), (label, name)
     assert len(calls) == 3
+
+
+def test_a_run_that_fails_in_a_worker_reaches_the_caller_and_ends_the_pool(tmp_path):
+    """Two workers, runs whose files cannot be written (their folder is a file): the worker's error is what
+    the caller gets (not one of ending the pool), the running runs are waited for, the workers are gone."""
+    import wvb.sweep
+
+    (tmp_path / "blocked").write_text("a file, not a folder")
+    sc = wvb.load_scenario(str(_sweep(tmp_path, (160.0,), extra="seeds = 2\n")))  # a field per run: no store
+    jobs = wvb.sweep.plan(sc, tmp_path / "blocked")
+    with wvb.sweep.worker_pool(2) as pool:
+        procs = list(pool._processes.values())
+        with pytest.raises(FileExistsError, match="blocked"):  # the worker's, from writing its run's file
+            wvb.sweep.run_jobs(jobs, pool=pool)
+    for p in procs:
+        p.join(10)
+        assert not p.is_alive()
+
+
+def test_a_run_given_the_store_shares_through_it_whatever_its_environment(tmp_path, monkeypatch):
+    """A sweep's worker starts before the store of the shared fields exists (the pool starts first), so each
+    run carries the store's folder: two runs of one seed simulate the field once, without the variable set."""
+    import wvb.sweep
+    import wvb.wind.field as field
+    import wvb.wind.field_store as fs
+
+    monkeypatch.delenv(fs.ENV, raising=False)
+    calls = []
+    simulate = field.simulate_field
+    monkeypatch.setattr(field, "simulate_field", lambda *a, **k: calls.append(1) or simulate(*a, **k))
+    text = builtin_text("wind-vehicle").replace("[analysis]\n", "[analysis]\nduration = 0.3\n", 1)
+    jobs = wvb.sweep.plan(wvb.load_scenario(str(_sweep(tmp_path, (160.0, 200.0), text=text))), tmp_path / "res")
+    (tmp_path / "res").mkdir()
+    store = tmp_path / "store"
+    store.mkdir()
+    for job in jobs:
+        assert wvb.sweep._run_one((job, False, "", False, str(store)))[2] == "completed"
+    assert len(calls) == 1 and fs.ENV not in os.environ
+    assert list(fs.seed_folder(store, jobs[0].seed).glob("*.npz"))
 
 
 def test_a_field_per_seed_is_shared_by_that_seeds_runs_only(tmp_path, capsys, monkeypatch):

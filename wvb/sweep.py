@@ -224,11 +224,13 @@ def die_with_parent(parent_pid: int, use_prctl: bool = True) -> None:
 
 
 def _run_one(args):
-    job, force, note, digest = args
+    job, force, note, digest, store = args
     import wvb
     from wvb.results import write_netcdf
+    from wvb.wind.field_store import sharing_through
 
-    ds = wvb.run(job.scenario, force=force)
+    with sharing_through(store):  # a worker started before the store existed does not have it in its environment
+        ds = wvb.run(job.scenario, force=force)
     ds.attrs.update(run_label=job.label, scenario_sha256=job.digest, sweep_track=job.track,
                     sweep_speed_kmh=job.speed_kmh, sweep_seed=job.seed)
     write_netcdf(ds, job.path)
@@ -302,19 +304,27 @@ def run_jobs(jobs: list[Job], workers: int | None = None, force: bool = False,
 
                 shutil.rmtree(seed_folder(store, seed), ignore_errors=True)
 
+        tasks = [t + (None if store is None else str(store),) for t in todo]
         if pool is None and (workers <= 1 or len(todo) <= 1):
-            for r in map(_run_one, todo):
+            for r in map(_run_one, tasks):
                 collect(r)
         else:
             with contextlib.nullcontext(pool) if pool is not None else worker_pool(workers) as ex:
-                done = ex.map(_run_one, todo)  # every run submitted
-                if meanwhile is not None:
-                    try:
-                        meanwhile()
-                    except Exception:  # only a head start: what it prepares is done again when needed
-                        pass
-                for r in done:
-                    collect(r)
+                done = ex.map(_run_one, tasks)  # every run submitted
+                try:
+                    if meanwhile is not None:
+                        try:
+                            meanwhile()
+                        except Exception:  # only a head start: what it prepares is done again when needed
+                            pass
+                    for r in done:
+                        collect(r)
+                except Exception:  # a run that failed: the runs under way finish (their files), no new ones
+                    ex.shutdown(wait=True, cancel_futures=True)
+                    raise
+                except BaseException:  # interrupted: now, while the folder is still locked
+                    _end(ex)
+                    raise
     if digests is not None:
         digests.update((label, r[5]) for label, r in results.items() if r[5] is not None)
     return [results[j.label][:5] for j in jobs]
@@ -358,7 +368,8 @@ def _end(ex) -> None:
     """Stop a pool without waiting for its workers: their current tasks (when the caller leaves by an
     exception), or their exit once idle (an interpreter with numba takes ~0.6 s to tear down, and an idle
     worker holds nothing unwritten: each run's file is complete when its task returns)."""
-    procs = list(getattr(ex, "_processes", {}).values())  # the executor exposes no other handle on them
+    # the executor exposes no other handle on them (None once it has been shut down)
+    procs = list((getattr(ex, "_processes", None) or {}).values())
     ex.shutdown(wait=False, cancel_futures=True)
     for p in procs:
         p.terminate()

@@ -38,16 +38,29 @@ def field_store(folder: str | Path):
     body runs, in this process and in the worker processes it spawns meanwhile."""
     folder = Path(folder)
     folder.mkdir(parents=True, exist_ok=True)
+    try:
+        with sharing_through(folder):
+            yield folder
+    finally:
+        shutil.rmtree(folder, ignore_errors=True)
+
+
+@contextlib.contextmanager
+def sharing_through(folder: str | Path | None):
+    """Share through the store ``folder`` (None: as the environment says) while the body runs: a sweep's
+    worker that was started before the store existed gets its folder with each run."""
+    if folder is None:
+        yield
+        return
     saved = os.environ.get(ENV)
     os.environ[ENV] = str(folder)
     try:
-        yield folder
+        yield
     finally:
         if saved is None:
             os.environ.pop(ENV, None)
         else:
             os.environ[ENV] = saved
-        shutil.rmtree(folder, ignore_errors=True)
 
 
 def seed_folder(folder: str | Path, seed: int) -> Path:
