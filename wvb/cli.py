@@ -247,18 +247,17 @@ def cmd_run_sweep(sc, args) -> int:
     folder stays locked until the summary is written, and the summary covers this invocation's runs only
     (those run now and those skipped as done), not whatever else is in the folder."""
     import contextlib
-    import os
     import time
 
     from wvb.scenario import ScenarioError
-    from wvb.sweep import SKIPPED, locked, plan, run_jobs, variants, worker_pool
+    from wvb.sweep import SKIPPED, locked, plan, pool_size, run_jobs, variants, worker_pool
 
     outdir = _out_path(args, sc, "")
     if outdir.suffix in (".nc", ".nc4"):
         raise ScenarioError(f"--out: a scenario with a [sweep] writes a folder, got the file name '{outdir}'")
     _check_out(outdir, folder=True)
     # no more workers than runs; they start (and import) while this process plans and checks the runs
-    workers = min(args.workers or os.cpu_count() or 1, len(variants(sc)))
+    workers = pool_size(args.workers, len(variants(sc)))
     with worker_pool(workers) if workers > 1 else contextlib.nullcontext() as pool:
         jobs = plan(sc, outdir, args.force)
         t0 = time.perf_counter()

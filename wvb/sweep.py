@@ -278,7 +278,7 @@ def run_jobs(jobs: list[Job], workers: int | None = None, force: bool = False,
             results[job.label] = (job.label, str(job.path), SKIPPED, "", 0.0, None)
         else:
             todo.append((job, force, note, digests is not None))
-    workers = workers or min(len(todo), os.cpu_count() or 1)
+    workers = pool_size(workers, len(todo))
     # the runs of one seed use one wind field: run them one after the other (seed-major), share the field
     # while they go and drop it when they are done; with one run per seed there is nothing to share. Within
     # a seed the slowest train first: its run is the longest (the same route), and the longest first leaves
@@ -328,6 +328,11 @@ def run_jobs(jobs: list[Job], workers: int | None = None, force: bool = False,
     if digests is not None:
         digests.update((label, r[5]) for label, r in results.items() if r[5] is not None)
     return [results[j.label][:5] for j in jobs]
+
+
+def pool_size(workers: int | None, n_runs: int) -> int:
+    """Worker processes for ``n_runs`` runs: ``workers`` (default: the cores), never more than the runs."""
+    return max(1, min(workers or os.cpu_count() or 1, n_runs))
 
 
 def _warm_up() -> None:

@@ -107,7 +107,7 @@ def _report(outdir: Path, digests: list[dict], paths: dict, opened: dict, pool=N
 
     if not digests:
         return "no completed runs"
-    lines, figs = [], []
+    lines, figs, drawing = [], [], None
     skipped = next((d["skipped"] for d in digests if d["skipped"]), None)
     if skipped:
         lines += DECK_HEADER + [line for d in digests for line in d["deck_lines"]] + [skipped]
@@ -118,7 +118,7 @@ def _report(outdir: Path, digests: list[dict], paths: dict, opened: dict, pool=N
         ref = next((d["label"] for d in digests if (d["track"], d["speed_kmh"]) == ("windward", top)),
                    digests[0]["label"])
         if pool is not None and ref not in opened:  # drawn by a worker while this process draws the rest
-            figs = pool.submit(_history_figures, paths[ref], outdir, tab)
+            drawing = pool.submit(_history_figures, paths[ref], outdir, tab)
         else:
             if ref not in opened:
                 opened[ref] = _open_loaded(paths[ref])
@@ -154,8 +154,8 @@ def _report(outdir: Path, digests: list[dict], paths: dict, opened: dict, pool=N
         if stats:
             atomic_write_text(outdir / "statistics.json", json.dumps(stats, indent=1, allow_nan=True) + "\n")
         index_figs = index_vs_speed_figures(records, outdir, pool)
-    if not isinstance(figs, list):  # drawn by the worker
-        figs = figs.result()
+    if drawing is not None:
+        figs = drawing.result()
     if figs:
         lines.append("figures: " + ", ".join(p.name for p in figs))
     text = "\n".join(lines)

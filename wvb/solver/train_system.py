@@ -210,7 +210,8 @@ class VehicleSystem:
         md = self.mass_diag
         V = np.zeros(n)
         S = np.zeros(self.n_internal)
-        sysk, n_comp = self.kernel(), len(tr.comp_el)  # built once: it costs 4x the evaluation itself
+        sysk = self.kernel()  # built once, with its scratch: it costs 4x the evaluation itself
+        scr, A = coupled_scratch(sysk, len(S), len(tr.comp_el)), np.zeros(n)
         scale = np.max(tr.body_mass) * G_ACC
         # the cars are not joined to each other: each one is solved on its own (34 unknowns, and the track
         # under its wheelsets)
@@ -222,8 +223,7 @@ class VehicleSystem:
             def residual(xc):
                 Xf = X.copy()
                 Xf[idx] = xc
-                A = np.zeros(n)
-                coupled_accelerations(0.0, Xf, V, S, A, sysk, coupled_scratch(sysk, len(S), n_comp))
+                coupled_accelerations(0.0, Xf, V, S, A, sysk, scr)  # sets every entry of A
                 return (A * md)[idx]
 
             xc = X[idx].copy()

@@ -2,8 +2,9 @@
 
 The runs of a sweep over train speeds and tracks use one wind field (same points, mean speeds, spectra,
 coherence, time grid and seed): simulating it takes seconds per run (the Cholesky factors of the
-coherence matrix), reading it back milliseconds. While :func:`field_store` is active (``$WVB_FIELD_STORE``
-names a folder, so that spawned worker processes see it too), :func:`shared_field` keys a field by the
+coherence matrix), reading it back milliseconds. While a store is active (``$WVB_FIELD_STORE`` names its
+folder: set by :func:`field_store` in the process that makes it, and by :func:`sharing_through` around each
+run of a sweep's worker, which was started before the store existed), :func:`shared_field` keys a field by the
 sha256 of everything that defines it (:func:`wvb.cache.cache_key`: the inputs and the source of the
 modules that simulate it) and keeps it as ``<folder>/seed-<seed>/<key>.npz``.
 
@@ -35,7 +36,7 @@ ENV = "WVB_FIELD_STORE"
 @contextlib.contextmanager
 def field_store(folder: str | Path):
     """Share wind fields through ``folder`` (created, and removed with what is in it at the end) while the
-    body runs, in this process and in the worker processes it spawns meanwhile."""
+    body runs, in this process (a worker gets the folder with each run: :func:`sharing_through`)."""
     folder = Path(folder)
     folder.mkdir(parents=True, exist_ok=True)
     try:
