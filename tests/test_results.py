@@ -39,3 +39,79 @@ def test_long_histories_are_chunked_along_time(tmp_path):
     assert n_wheel == 4 and n_time == 262144 // 4
     back = read_results(write_netcdf(ds, tmp_path / "r.nc"))
     np.testing.assert_array_equal(back.force.values, ds.force.values.astype(np.float32))
+
+
+def _histories(nt=3000, seed=1):
+    """Time histories named as a run names them, on the scale of the case study's."""
+    rng = np.random.default_rng(seed)
+    t = np.arange(nt) * 1e-3
+    Q = 7e4 + 2e4 * rng.standard_normal((2, nt))
+    Q[0, :5] = np.nan  # not yet on the track
+    ratio = np.abs(rng.standard_normal((2, nt)))
+    ratio[1, 7] = np.inf  # a wheel off the rail: Y/Q is infinite
+    return xr.Dataset(
+        {"wheel_force_z": (("wheel", "time"), Q, {"units": "N"}),
+         "derailment_coefficient": (("wheel", "time"), ratio, {"units": "1"}),
+         "bridge_disp_z": (("time",), 1e-3 * np.sin(40 * t) + 1e-9 * rng.standard_normal(nt), {"units": "m"})},
+        coords={"time": ("time", t, {"units": "s"})})
+
+
+def test_histories_with_a_step_are_rounded_to_it_and_packed_when_they_fit(tmp_path):
+    import h5py
+
+    from wvb.results import as_stored, storage_step
+
+    ds = _histories()
+    path = write_netcdf(ds, tmp_path / "r.nc")
+    with h5py.File(path) as f:  # packed where it fits: no infinity, within int32
+        assert f["wheel_force_z"].dtype == np.int32 and f["bridge_disp_z"].dtype == np.int32
+        assert f["derailment_coefficient"].dtype == np.float32  # holds an infinity
+    back = read_results(path)
+    stored = as_stored(ds)
+    for name in ds.data_vars:
+        step = storage_step(name)
+        assert back[name].dtype == np.float32 and back[name].attrs["quantization_step"] == step
+        np.testing.assert_array_equal(back[name].values, stored[name].values)  # what as_stored promises
+        x, y = ds[name].values, back[name].values.astype(float)
+        np.testing.assert_array_equal(np.isnan(y), np.isnan(x))
+        np.testing.assert_array_equal(np.isinf(y), np.isinf(x))
+        ok = np.isfinite(x)
+        err = np.abs(y[ok] - x[ok])
+        assert err.max() <= step / 2 * (1 + 1e-6)  # to the nearest step
+        assert err.max() > step / 4  # and not finer: the step is the one stated
+        np.testing.assert_array_equal(np.round(y[ok] / step), y[ok] / step)  # multiples of it
+    assert storage_step("wheel_force_z") == 16.0 and storage_step("bridge_disp_z") == 2.0**-31
+
+
+def test_a_history_beyond_int32_steps_is_stored_as_float32(tmp_path):
+    import h5py
+
+    ds = _histories()
+    ds["bridge_disp_z"] = ds.bridge_disp_z * 1e4  # 10 m: more than 2**31 steps of 2**-31 m
+    path = write_netcdf(ds, tmp_path / "r.nc")
+    with h5py.File(path) as f:
+        assert f["bridge_disp_z"].dtype == np.float32
+    back = read_results(path)
+    rel = np.abs(back.bridge_disp_z.values - ds.bridge_disp_z.values) / np.abs(ds.bridge_disp_z.values).max()
+    assert rel.max() <= 2.0**-24
+
+
+def test_the_stored_rounding_moves_the_assessed_indices_by_less_than_halving_the_step(tmp_path):
+    """The case study's train for 2 s on the approach (assessed from 0.5 s): the indices from the file are
+    within 1e-4 of those from the float64 results, against 2e-4 for halving the time step
+    (docs/performance.md)."""
+    import wvb
+    from wvb.post.assessment import assess, worst_by
+
+    sc = wvb.load_scenario("case-study")
+    sc.sweep = None
+    sc.analysis.duration = 2.0
+    ds = wvb.run(sc)
+    back = read_results(write_netcdf(ds, tmp_path / "r.nc"))
+    assert back.suspension_force.encoding["dtype"] == np.int32
+    a = {(r["code"], r["index"]): r["value"] for r in worst_by(assess(ds, section="approach", startup=0.5))}
+    b = {(r["code"], r["index"]): r["value"] for r in worst_by(assess(back, section="approach", startup=0.5))}
+    assert a.keys() == b.keys() and len(a) > 10
+    for k, v in a.items():
+        if v and np.isfinite(v):
+            assert abs(b[k] / v - 1) < 1e-4, k

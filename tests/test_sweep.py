@@ -354,6 +354,7 @@ def test_the_runs_of_a_sweep_share_one_wind_field(tmp_path, capsys, monkeypatch)
     import xarray as xr
 
     import wvb.wind.field as field
+    from wvb.results import as_stored
     from wvb.sweep import FIELDS_NAME, variants
 
     calls = []
@@ -364,11 +365,11 @@ def test_the_runs_of_a_sweep_share_one_wind_field(tmp_path, capsys, monkeypatch)
     assert rc == 0, err
     assert len(calls) == 1 and not (res / FIELDS_NAME).exists()
     for label, s in variants(wvb.load_scenario(str(path))):
-        alone = wvb.run(s)
+        alone = as_stored(wvb.run(s))  # as its file would hold it
         with xr.open_dataset(res / f"{label}.nc") as ds:
-            for name in ("carbody_acc_y", "wheel_force_z", "bridge_disp_y"):  # stored as float32
+            for name in ("carbody_acc_y", "wheel_force_z", "bridge_disp_y"):
                 assert ds[name].dtype == "float32"
-                assert (ds[name].values == alone[name].values.astype("float32")).all(), (label, name)
+                assert (ds[name].values == alone[name].values).all(), (label, name)
     assert len(calls) == 3
 
 

@@ -15,6 +15,7 @@ import secrets
 import time
 from pathlib import Path
 
+import numpy as np
 import xarray as xr
 
 #: a temporary of ours: ``.<target name>.<writer pid>-<random hex>.part``
@@ -54,47 +55,131 @@ def replace_atomically(write, path: str | Path) -> Path:
 #: values per chunk of a stored time history (float32: 1 MB)
 CHUNK_VALUES = 262144
 
+#: The step [the variable's units] to which each time history a run writes is rounded when stored, as a
+#: power of two 2**k (k below). The rule: the rounding error's rms, step/sqrt(12), is at most a tenth of the
+#: model's own resolution r, the rms change of the variable when the time step is halved (dt = 1e-4 s to
+#: 5e-5 s; the case study at 250 km/h, ``python benchmarks/results_precision.py``, r in the comments). The
+#: stored value then carries the model's information: its error grows by at most 0.5 % (sqrt(1 + 0.01)).
+#: A variable not listed is stored as float32 only.
+STEP_EXPONENT = {
+    # forces [N]: wheel loads ~7e4 N, suspension forces ~4e4 N
+    "wheel_force_y": 3,  # r = 23 N
+    "wheel_force_z": 4,  # r = 55 N
+    "wheel_flange_force": 1,  # r = 5.9 N
+    "wheelset_force_y": 3,  # r = 45 N
+    "suspension_force": -1,  # r = 2.6 N (or N m)
+    # safety ratios [1]
+    "derailment_coefficient": -14,  # r = 3.1e-4
+    "wheel_load_reduction": -12,  # r = 7.8e-4
+    # vehicle and track [m, rad, m/s^2]
+    "carbody_disp_y": -23,  # r = 3.9e-7 m
+    "carbody_disp_z": -28,  # r = 2.0e-8 m
+    "carbody_roll": -24,  # r = 2.0e-7 rad
+    "carbody_acc_y": -17,  # r = 4.2e-5 m/s^2
+    "carbody_acc_z": -22,  # r = 1.1e-6 m/s^2
+    "floor_acc_y": -15,  # r = 1.1e-4 m/s^2
+    "floor_acc_z": -18,  # r = 1.2e-5 m/s^2
+    "wheelset_disp_y": -22,  # r = 1.1e-6 m
+    "rail_disp_y": -26,  # r = 7.1e-8 m
+    "rail_disp_z": -26,  # r = 5.3e-8 m
+    "sleeper_disp_z": -29,  # r = 1.1e-8 m
+    # bridge [m, rad, m/s^2, modal coordinate]
+    "bridge_disp_y": -31,  # r = 2.2e-9 m
+    "bridge_disp_z": -31,  # r = 2.3e-9 m
+    "bridge_rot_x": -32,  # r = 1.0e-9 rad
+    "bridge_acc_y": -15,  # r = 1.7e-4 m/s^2
+    "bridge_acc_z": -14,  # r = 2.1e-4 m/s^2
+    "bridge_modal_disp": -22,  # r = 8.9e-7
+    "deck_twist": -32,  # r = 1.1e-9 m
+    "deck_end_rotation": -32,  # r = 8.0e-10 rad
+    "deck_end_rotation_h": -33,  # r = 5.0e-10 rad
+}
+_INT32_MAX = 2**31 - 1
+_FILL_INT32 = -(2**31)  # the packed value of a missing (NaN) sample
+
+
+def storage_step(name: str) -> float | None:
+    """The step [the variable's units] to which the time history ``name`` is rounded when stored
+    (:data:`STEP_EXPONENT`), or None if it is stored as float32 only."""
+    k = STEP_EXPONENT.get(name)
+    return None if k is None else 2.0**k
+
+
+def _is_history(v) -> bool:
+    return "time" in v.dims and v.dtype.kind in "fiub" and v.size > 0
+
+
+def _packs(x, step: float) -> bool:
+    """Whether ``x`` rounded to ``step`` fits int32 (every value finite or NaN, none beyond 2**31 - 1 steps)."""
+    x = np.asarray(x, dtype=float)
+    if np.isinf(x).any():
+        return False
+    with np.errstate(invalid="ignore"):
+        return not np.any(np.abs(x) / step > _INT32_MAX - 1)
+
 
 def netcdf_encoding(ds: xr.Dataset) -> dict:
-    """How each data variable is stored: a floating-point time history (a variable with a ``time``
-    dimension) as float32, byte-shuffled and deflated (zlib level 1), in chunks along time of at most
-    :data:`CHUNK_VALUES` values that span its other dimensions whole; an integer time history (a flag) in its
-    own type, shuffled, deflated and chunked the same way; everything else (coordinates, static values) as
-    it is.
+    """How each data variable is stored. A floating-point time history (a variable with a ``time``
+    dimension) that has a :func:`storage_step` is rounded to it and packed as int32 counts of the step (CF
+    ``scale_factor``, float32; NaN as ``_FillValue``); if it holds an infinity or a value beyond int32, it is
+    stored as float32 rounded to the step. Another floating-point time history is stored as float32 (a
+    relative rounding of at most 6e-8). An integer time history (a flag) keeps its type. Every time history
+    is byte-shuffled and deflated (zlib level 1) in chunks along time of at most :data:`CHUNK_VALUES`
+    values that span its other dimensions whole; everything else (coordinates, static values) is stored as
+    it is. Readers see float32 values either way (xarray applies the scale factor).
 
     This holds for every file written through :func:`write_netcdf`: run results, and the wind fields and
-    responses of ``wvb wind``. float32 keeps 24 significant bits, a relative rounding error of at most 6e-8: for the largest values
-    written (wheel loads ~1e5 N, car-body displacements ~0.1 m, bridge displacements ~1e-2 m) 6e-3 N,
-    6e-9 m and 6e-10 m, orders of magnitude below what the model resolves; the results are computed in
-    float64 and only stored rounded."""
+    responses of ``wvb wind``."""
     enc = {}
     for name, v in ds.data_vars.items():
-        if "time" not in v.dims or v.dtype.kind not in "fiub" or v.size == 0:
+        if not _is_history(v):
             continue
         other = max(1, v.size // max(1, v.sizes["time"]))
         chunks = tuple(max(1, min(v.sizes["time"], CHUNK_VALUES // other)) if d == "time" else v.sizes[d]
                        for d in v.dims)
         enc[name] = {"zlib": True, "complevel": 1, "shuffle": True, "chunksizes": chunks}
         if v.dtype.kind == "f":
-            enc[name]["dtype"] = "float32"
+            step = storage_step(name)
+            if step is not None and _packs(v.values, step):
+                enc[name].update(dtype="int32", scale_factor=np.float32(step), _FillValue=np.int32(_FILL_INT32))
+            else:
+                enc[name]["dtype"] = "float32"
     return enc
 
 
-def as_stored(ds: xr.Dataset) -> xr.Dataset:
-    """``ds`` with its values as :func:`write_netcdf` stores them (time histories as float32), so that what
-    is computed from it equals what is computed from the file read back."""
+def _rounded(ds: xr.Dataset) -> xr.Dataset:
+    """``ds`` with each time history that has a :func:`storage_step` rounded to it (to nearest, ties to
+    even; NaN and infinities kept) in float64, and the step in its ``quantization_step`` attribute."""
     out = ds.copy()
+    for name, v in ds.data_vars.items():
+        step = storage_step(name)
+        if step is None or not _is_history(v) or v.dtype.kind != "f":
+            continue
+        x = np.asarray(v.values, dtype=float)
+        with np.errstate(invalid="ignore"):
+            r = np.where(np.isfinite(x), np.round(x / step) * step, x)
+        out[name] = (v.dims, r, {**v.attrs, "quantization_step": step})
+    return out
+
+
+def as_stored(ds: xr.Dataset) -> xr.Dataset:
+    """``ds`` with its values as :func:`write_netcdf` stores them and a reader gets them back (time histories
+    rounded to their :func:`storage_step`, as float32), so that what is computed from it equals what is
+    computed from the file read back."""
+    out = _rounded(ds)
     for name, enc in netcdf_encoding(ds).items():
-        if "dtype" in enc:
-            out[name] = ds[name].astype(enc["dtype"])
+        if "dtype" in enc and enc["dtype"] != ds[name].dtype:
+            # packed or not, what is read back is float32 of the rounded value (the step is a power of two)
+            out[name] = out[name].astype("float32")
     return out
 
 
 def write_netcdf(ds: xr.Dataset, path: str | Path) -> Path:
-    """Write ``ds`` to ``path`` (time histories as float32, compressed: :func:`netcdf_encoding`) through a
-    temporary file in the same folder, renamed when complete."""
-    return replace_atomically(lambda tmp: ds.to_netcdf(tmp, engine="h5netcdf", encoding=netcdf_encoding(ds)),
-                              path)
+    """Write ``ds`` to ``path`` (time histories rounded to their step, packed or float32, compressed:
+    :func:`netcdf_encoding`) through a temporary file in the same folder, renamed when complete."""
+    enc = netcdf_encoding(ds)
+    out = _rounded(ds)
+    return replace_atomically(lambda tmp: out.to_netcdf(tmp, engine="h5netcdf", encoding=enc), path)
 
 
 def atomic_write_text(path: str | Path, text: str) -> Path:

@@ -231,6 +231,15 @@ def _dtype(a) -> str:
     return "str" if k in "OUS" else str(np.asarray(a).dtype)
 
 
+def _step(v) -> str:
+    """The step a time history is stored to (``2^k`` in its units) and how: packed as int32 or float32."""
+    step = v.attrs.get("quantization_step")
+    if step is None:
+        return "-"
+    how = "int32" if np.dtype(v.encoding.get("dtype", v.dtype)) == np.int32 else "float32"
+    return f"2^{int(np.log2(float(step)))} ({how})"
+
+
 def _attr_type(v) -> str:
     if isinstance(v, (str, np.str_)):
         return "str"
@@ -243,7 +252,7 @@ def describe(ds) -> dict:
     """The description of one results Dataset: {"variables", "coordinates", "attributes"}, name -> fields."""
     def var(v):
         return {"dims": tuple(v.dims), "units": v.attrs.get("units"), "long_name": v.attrs.get("long_name"),
-                "dtype": _dtype(v.values)}
+                "dtype": _dtype(v.values), "step": _step(v)}
 
     return {"variables": {k: var(v) for k, v in ds.data_vars.items()},
             "coordinates": {k: var(v) for k, v in ds.coords.items()},
@@ -369,10 +378,15 @@ def render(runs: dict[str, dict], cfgs: list[Config] | None = None) -> str:
          "coordinate and global attribute that the runs below wrote, as read back from their files: units and "
          "long names are the files' own (`attrs[\"units\"]`, `attrs[\"long_name\"]`; `1` is dimensionless). "
          "SI units throughout; axes x along the bridge in the direction of travel, y to the left, z up "
-         "(see §4 of [the architecture](architecture.md)). Time histories are computed in float64 and stored as "
-         "float32 (relative rounding at most 6e-8), byte-shuffled and deflated (zlib level 1), in chunks along "
-         "time (`wvb.results.netcdf_encoding`; integer flags keep their type, deflated too); their `dtype` below "
-         "is the stored one.", "",
+         "(see §4 of [the architecture](architecture.md)). Time histories are computed in float64. When stored, "
+         "each one that has a step (`wvb.results.STEP_EXPONENT`, the column *stored step* below, in its units) "
+         "is rounded to it: the rounding error's rms is at most a tenth of the change that halving the time step "
+         "makes to it (`benchmarks/results_precision.py`). It is packed as int32 counts of the step (CF "
+         "`scale_factor`, NaN as `_FillValue`), or kept as float32 if it holds an infinity or more than 2^31 "
+         "steps; the step is in its `quantization_step` attribute. The others are stored as float32 (a relative "
+         "rounding of at most 6e-8). Integer flags keep their type. All are byte-shuffled and deflated (zlib "
+         "level 1) in chunks along time (`wvb.results.netcdf_encoding`). The `dtype` below is what a reader gets "
+         "back.", "",
          "## Runs", "",
          "Each built-in scenario without its `[sweep]`, and variants of them for the code paths that no built-in "
          f"takes. Multibody runs are cut to {SHORT_S:g} s (`analysis.duration`), the others to at most 1 s, and "
@@ -384,14 +398,15 @@ def render(runs: dict[str, dict], cfgs: list[Config] | None = None) -> str:
     L += ["", "\"Written by\" below names the runs, or one of these sets: "
           + "; ".join(f"*{t}* ({', '.join(f'`{m}`' for m in ms)})" for t, ms in groups.items()) + ".", ""]
 
-    L += ["## Variables", "", "| name | dims | units | long_name | dtype | written by |",
-          "| --- | --- | --- | --- | --- | --- |"]
+    L += ["## Variables", "", "| name | dims | units | long_name | dtype | stored step | written by |",
+          "| --- | --- | --- | --- | --- | --- | --- |"]
     ordered = sorted(variables, key=_order)
     for name in ordered:
         it = variables[name]
         L.append(f"| `{name}` | {_dims(it)} | {_cell(' / '.join(str(u) for u in _values(it, 'units')))} | "
                  f"{_cell(' / '.join(str(u) for u in _values(it, 'long_name')))} | "
-                 f"{' / '.join(_values(it, 'dtype'))} | {_written_by(list(it.seen), groups)} |")
+                 f"{' / '.join(_values(it, 'dtype'))} | {' / '.join(_values(it, 'step'))} | "
+                 f"{_written_by(list(it.seen), groups)} |")
     notes = [(n, NOTES[n]) for n in ordered if n in NOTES]
     if notes:
         L += ["", "Notes:", ""] + [f"- `{n}`: {t}." for n, t in notes]

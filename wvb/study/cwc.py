@@ -164,7 +164,7 @@ def evaluate_point(text: str, base_dir: str, speed_kmh: float, seed: int, wind_s
     keep = ds[[v for v in KEEP if v in ds]]
     keep.attrs.update(study_key=key, study_speed_kmh=speed_kmh, study_seed=seed, study_wind_speed=wind_speed,
                       study_criterion=criterion, study_evaluation=json.dumps(out))
-    # stored as every result is (time histories as float32): the evaluation above used the full record
+    # stored as every result is (rounded to each variable's step): the evaluation above used the full record
     write_netcdf(keep, path)
     return out
 
