@@ -19,7 +19,7 @@ def _ds(nt=5000):
 def test_time_histories_are_float32_the_rest_as_computed(tmp_path):
     ds = _ds()
     enc = netcdf_encoding(ds)
-    assert set(enc) == {"force", "flag"} and enc["force"]["dtype"] == "float32" and enc["force"]["zlib"]
+    assert set(enc) == {"force", "flag", "time"} and enc["force"]["dtype"] == "float32" and enc["force"]["zlib"]
     assert "dtype" not in enc["flag"] and enc["flag"]["zlib"]  # a flag keeps its type, deflated
     assert enc["force"]["chunksizes"] == (4, 5000)  # the other dimensions whole, time in one chunk here
     back = read_results(write_netcdf(ds, tmp_path / "r.nc"))
@@ -115,3 +115,15 @@ def test_the_stored_rounding_moves_the_assessed_indices_by_less_than_halving_the
     for k, v in a.items():
         if v and np.isfinite(v):
             assert abs(b[k] / v - 1) < 1e-4, k
+
+
+def test_writing_leaves_the_dataset_as_it_was(tmp_path):
+    from wvb.results import as_stored
+
+    ds = _histories()
+    before = {n: (v.values.copy(), dict(v.attrs)) for n, v in ds.data_vars.items()}
+    write_netcdf(ds, tmp_path / "r.nc")
+    as_stored(ds)
+    for n, (values, attrs) in before.items():
+        np.testing.assert_array_equal(ds[n].values, values)
+        assert ds[n].attrs == attrs and ds[n].dtype == np.float64

@@ -1,4 +1,4 @@
-"""Results files: NetCDF4 (h5netcdf engine), written atomically.
+"""Results files: NetCDF4, written and read through the netCDF-C library (xarray's netcdf4 engine), atomically.
 
 Every file is written to a temporary ``.<name>.<pid>-<random>.part`` in the target folder and renamed
 when complete, so a reader never sees half a file. The temporary is created with mode 0o666 less the
@@ -51,6 +51,11 @@ def replace_atomically(write, path: str | Path) -> Path:
             os.unlink(tmp)
     return path
 
+
+#: xarray's engine for writing and reading results: netCDF-C writes a case-study run in about half the time
+#: that h5netcdf takes, and reads it in half too (its per-variable overhead is lower); the file is the same
+#: NetCDF4/HDF5 either way, and h5netcdf reads it
+ENGINE = "netcdf4"
 
 #: values per chunk of a stored time history (float32: 1 MB)
 CHUNK_VALUES = 262144
@@ -125,8 +130,8 @@ def netcdf_encoding(ds: xr.Dataset) -> dict:
     stored as float32 rounded to the step. Another floating-point time history is stored as float32 (a
     relative rounding of at most 6e-8). An integer time history (a flag) keeps its type. Every time history
     is byte-shuffled and deflated (zlib level 1) in chunks along time of at most :data:`CHUNK_VALUES`
-    values that span its other dimensions whole; everything else (coordinates, static values) is stored as
-    it is. Readers see float32 values either way (xarray applies the scale factor).
+    values that span its other dimensions whole; the ``time`` coordinate is deflated as it is (float64);
+    everything else (other coordinates, static values) is stored as it is. Readers see float32 values either way (xarray applies the scale factor).
 
     This holds for every file written through :func:`write_netcdf`: run results, and the wind fields and
     responses of ``wvb wind``."""
@@ -144,21 +149,28 @@ def netcdf_encoding(ds: xr.Dataset) -> dict:
                 enc[name].update(dtype="int32", scale_factor=np.float32(step), _FillValue=np.int32(_FILL_INT32))
             else:
                 enc[name]["dtype"] = "float32"
+    if "time" in ds.coords and ds["time"].ndim == 1 and ds["time"].size:
+        enc["time"] = {"zlib": True, "complevel": 1, "shuffle": True}  # lossless: 55 kB of a case-study run
     return enc
 
 
-def _rounded(ds: xr.Dataset) -> xr.Dataset:
+def _rounded(ds: xr.Dataset, dtype=None) -> xr.Dataset:
     """``ds`` with each time history that has a :func:`storage_step` rounded to it (to nearest, ties to
-    even; NaN and infinities kept) in float64, and the step in its ``quantization_step`` attribute."""
-    out = ds.copy()
+    even; NaN and infinities kept) in float64, or cast to ``dtype`` after, and the step in its
+    ``quantization_step`` attribute."""
+    data, steps = {}, {}
     for name, v in ds.data_vars.items():
         step = storage_step(name)
         if step is None or not _is_history(v) or v.dtype.kind != "f":
+            data[name] = v.data
             continue
         x = np.asarray(v.values, dtype=float)
         with np.errstate(invalid="ignore"):
             r = np.where(np.isfinite(x), np.round(x / step) * step, x)
-        out[name] = (v.dims, r, {**v.attrs, "quantization_step": step})
+        data[name], steps[name] = (r if dtype is None else r.astype(dtype)), step
+    out = ds.copy(data=data)  # new values, same variables: no re-alignment (27 assignments took 0.1 s)
+    for name, step in steps.items():
+        out[name].attrs["quantization_step"] = step  # out's own attrs (a copy's)
     return out
 
 
@@ -166,12 +178,13 @@ def as_stored(ds: xr.Dataset) -> xr.Dataset:
     """``ds`` with its values as :func:`write_netcdf` stores them and a reader gets them back (time histories
     rounded to their :func:`storage_step`, as float32), so that what is computed from it equals what is
     computed from the file read back."""
-    out = _rounded(ds)
+    # packed or not, what is read back is float32 of the rounded value (the step is a power of two)
+    out = _rounded(ds, dtype=np.float32)
+    data = {name: v.data for name, v in out.data_vars.items()}
     for name, enc in netcdf_encoding(ds).items():
-        if "dtype" in enc and enc["dtype"] != ds[name].dtype:
-            # packed or not, what is read back is float32 of the rounded value (the step is a power of two)
-            out[name] = out[name].astype("float32")
-    return out
+        if enc.get("dtype") == "float32" and name in data and data[name].dtype != np.float32:
+            data[name] = data[name].astype(np.float32)
+    return out.copy(data=data)
 
 
 def write_netcdf(ds: xr.Dataset, path: str | Path) -> Path:
@@ -179,7 +192,7 @@ def write_netcdf(ds: xr.Dataset, path: str | Path) -> Path:
     :func:`netcdf_encoding`) through a temporary file in the same folder, renamed when complete."""
     enc = netcdf_encoding(ds)
     out = _rounded(ds)
-    return replace_atomically(lambda tmp: out.to_netcdf(tmp, engine="h5netcdf", encoding=enc), path)
+    return replace_atomically(lambda tmp: out.to_netcdf(tmp, engine=ENGINE, encoding=enc), path)
 
 
 def atomic_write_text(path: str | Path, text: str) -> Path:
@@ -226,19 +239,19 @@ def remove_stale_parts(folder: str | Path, max_age_s: float = STALE_AGE_S) -> li
 
 def read_results(path: str | Path) -> xr.Dataset:
     """Open a results file written by :func:`write_netcdf`, loaded into memory (the file is closed)."""
-    return xr.load_dataset(path, engine="h5netcdf")
+    return xr.load_dataset(path, engine=ENGINE)
 
 
 def open_results(path: str | Path) -> xr.Dataset:
     """Open a results file lazily: each variable is read (and kept) when first used, so that a reader of a
     few variables does not decompress them all; close it (or use it as a context manager) when done."""
-    return xr.open_dataset(path, engine="h5netcdf")
+    return xr.open_dataset(path, engine=ENGINE)
 
 
 def read_attrs(path: str | Path) -> dict | None:
     """The global attributes of a results file, or None if it cannot be read (missing, truncated, not NetCDF)."""
     try:
-        with xr.open_dataset(path, engine="h5netcdf") as ds:
+        with xr.open_dataset(path, engine=ENGINE) as ds:
             return dict(ds.attrs)
     except Exception:  # any unreadable file is "not done"
         return None

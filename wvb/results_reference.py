@@ -373,7 +373,7 @@ def render(runs: dict[str, dict], cfgs: list[Config] | None = None) -> str:
     variables, coords, attrs = (_merge(runs, k) for k in ("variables", "coordinates", "attributes"))
     L = ["# Results reference", "",
          f"<!-- Generated from real runs by `{REGENERATE}`; do not edit. -->", "",
-         "`wvb run` writes one NetCDF4 file per run (`xarray.Dataset`, h5netcdf engine); open it with "
+         "`wvb run` writes one NetCDF4 file per run (`xarray.Dataset`, written with netCDF-C); open it with "
          "`xarray.open_dataset(path)` or `wvb.results.read_results(path)`. This page lists every variable, "
          "coordinate and global attribute that the runs below wrote, as read back from their files: units and "
          "long names are the files' own (`attrs[\"units\"]`, `attrs[\"long_name\"]`; `1` is dimensionless). "

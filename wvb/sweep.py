@@ -337,8 +337,8 @@ def pool_size(workers: int | None, n_runs: int) -> int:
 
 def _warm_up() -> None:
     """A new worker's first task: import what a run, its file and its part of the report need (~2.5 s,
-    scipy.signal and h5netcdf included), while the main process still plans."""
-    import h5netcdf  # noqa: F401
+    scipy.signal and netCDF4 included), while the main process still plans."""
+    import netCDF4  # noqa: F401
 
     import wvb.post.assessment  # noqa: F401
     import wvb.post.casestudy  # noqa: F401
