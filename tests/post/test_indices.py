@@ -266,3 +266,16 @@ def test_missing_variables_and_format():
     assert "FAIL" in text and "ok" in text and "Q/P" in text
     col = lines[0].index("result")
     assert all(line[col:col + 4] in ("ok  ", "FAIL") for line in lines[2:])
+
+
+def test_butter_sos_is_scipys_design_and_hands_out_copies():
+    from scipy import signal
+
+    from wvb.post.indices import butter_sos
+
+    a = butter_sos(4, 20.0, "low", 1000.0)
+    np.testing.assert_array_equal(a, signal.butter(4, 20.0, btype="low", fs=1000.0, output="sos"))
+    a[:] = 0.0  # a caller's change does not reach the next caller
+    np.testing.assert_array_equal(butter_sos(4, 20.0, "low", 1000.0), signal.butter(4, 20.0, fs=1000.0, output="sos"))
+    np.testing.assert_array_equal(butter_sos(2, (0.4, 10.0), "band", 1000.0),
+                                  signal.butter(2, (0.4, 10.0), btype="band", fs=1000.0, output="sos"))

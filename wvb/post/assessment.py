@@ -45,6 +45,8 @@ import numpy as np
 from scipy import signal
 from scipy.ndimage import uniform_filter1d
 
+from wvb.post.indices import butter_sos
+
 __all__ = ["CODES", "RULES", "bridge_window", "lowpass", "bandpass", "sliding_mean", "sample_every",
            "section_extreme", "assess", "worst_by", "format_records", "STARTUP_S", "LEAD_IN_M"]
 
@@ -146,7 +148,7 @@ def bandpass(x, dt: float, band_hz=ACC_BAND_HZ, order: int = 2, axis: int = -1) 
     _check_cutoff("band-pass upper edge", hi, dt)
     if not lo < hi:
         raise ValueError(f"band-pass: the lower edge {lo:g} Hz must be below the upper edge {hi:g} Hz")
-    sos = signal.butter(order, (lo, hi), btype="band", fs=1.0 / dt, output="sos")
+    sos = butter_sos(int(order), (float(lo), float(hi)), "band", 1.0 / dt)
     return signal.sosfiltfilt(sos, np.asarray(x, float), axis=axis)
 
 

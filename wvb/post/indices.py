@@ -38,6 +38,7 @@ Limits with their sources: :data:`LIMITS`. Rows for a report: :func:`summary_tab
 
 from __future__ import annotations
 
+import functools
 import math
 from typing import Any
 
@@ -170,6 +171,19 @@ def sperling_grade(w: float) -> str:
 # Signal helpers
 # --------------------------------------------------------------------------------------------------------
 
+@functools.lru_cache(maxsize=64)
+def _butter_sos(order: int, edges_hz: float | tuple, btype: str, fs: float) -> np.ndarray:
+    return signal.butter(order, edges_hz, btype=btype, fs=fs, output="sos")
+
+
+def butter_sos(order: int, edges_hz: float | tuple, btype: str, fs: float) -> np.ndarray:
+    """Butterworth filter of ``order`` with edges ``edges_hz`` [Hz] (a cut-off, or (lo, hi) for a band) at the
+    sampling rate ``fs`` [Hz], in second-order sections (``scipy.signal.butter``). The design is cached (it
+    costs ~1.4 ms and a run's report asks for the same few filters about 30 times); each call gets a copy,
+    which scipy's filters need writable."""
+    return _butter_sos(order, edges_hz, btype, fs).copy()
+
+
 def lowpass(x, dt: float, cutoff_hz: float | None, order: int = 4, axis: int = -1) -> np.ndarray:
     """Zero-phase Butterworth low-pass of ``x`` sampled at dt [s] along ``axis``.
 
@@ -184,7 +198,7 @@ def lowpass(x, dt: float, cutoff_hz: float | None, order: int = 4, axis: int = -
         return x
     if not cutoff_hz > 0:
         raise ValueError(f"cutoff_hz: must be > 0 Hz, got {cutoff_hz}")
-    sos = signal.butter(order, cutoff_hz, btype="low", fs=fs, output="sos")
+    sos = butter_sos(int(order), float(cutoff_hz), "low", fs)
     # odd-extension padding of 4 cut-off periods: the start-up transient dies out before the record begins
     padlen = min(max(3 * (2 * len(sos) + 1), int(round(4 * fs / cutoff_hz))), x.shape[axis] - 1)
     return signal.sosfiltfilt(sos, x, axis=axis, padlen=padlen)
