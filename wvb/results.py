@@ -131,7 +131,8 @@ def netcdf_encoding(ds: xr.Dataset) -> dict:
     relative rounding of at most 6e-8). An integer time history (a flag) keeps its type. Every time history
     is byte-shuffled and deflated (zlib level 1) in chunks along time of at most :data:`CHUNK_VALUES`
     values that span its other dimensions whole; the ``time`` coordinate is deflated as it is (float64);
-    everything else (other coordinates, static values) is stored as it is. Readers see float32 values either way (xarray applies the scale factor).
+    everything else (other coordinates, static values) is stored as it is. Readers get float32 values
+    either way (xarray applies the scale factor).
 
     This holds for every file written through :func:`write_netcdf`: run results, and the wind fields and
     responses of ``wvb wind``."""
