@@ -167,3 +167,16 @@ def test_switching_modal_forces_reduce_to_the_fixed_class():
     expect = (deck_modal_forces(op.modal_matrices(bm.modal.girder_shapes, 1 - w1), q[0][:, :, 3:])
               + deck_modal_forces(op.modal_matrices(bm.modal.girder_shapes, w1), q[1][:, :, 3:]))
     np.testing.assert_allclose(Q[:, 3:], expect, atol=1e-9)
+
+
+def test_each_elements_modal_matrix_sums_to_the_weighted_one():
+    fe, K, M, bm = beam()
+    line = bm.modal.line("deck")
+    xp = np.linspace(1.0, 29.0, 8)
+    op = DeckLoadOperator.build(line, xp, (0.7, 29.1))
+    shapes = bm.modal.girder_shapes
+    Ge = op.element_modal_matrices(shapes)
+    w = np.random.default_rng(3).uniform(0.0, 2.0, len(line.elem_x0))
+    G = op.modal_matrices(shapes, w)
+    assert np.abs(G).max() > 0 and np.abs(G[2]).max() > 0  # drag/lift and moment all reach the modes
+    np.testing.assert_allclose(np.tensordot(w, Ge, axes=1), G, rtol=1e-12, atol=1e-15 * np.abs(G).max())

@@ -234,6 +234,18 @@ class DeckLoadOperator:
         A = self.assemble(element_weight)
         return np.einsum("rmk,drkp->dmp", girder_shapes, A)
 
+    def element_modal_matrices(self, girder_shapes: np.ndarray) -> np.ndarray:
+        """Ge (ne, 3, n_modes, np): each element's part of :meth:`modal_matrices`, which is linear in the
+        element weights: G(w) = Σ_e w_e Ge[e]. The shape coefficients picked per element and row of ``T`` are
+        those :meth:`assemble` places (v, rz; w, −ry; rx)."""
+        S = np.asarray(girder_shapes, float)
+        a, b = self.elem_a, self.elem_b
+        C = np.zeros((3, len(a), 6, S.shape[1]))  # (load, element, row of T, mode)
+        C[0, :, 0], C[0, :, 1], C[0, :, 2], C[0, :, 3] = S[a, :, 1], S[a, :, 5], S[b, :, 1], S[b, :, 5]
+        C[1, :, 0], C[1, :, 1], C[1, :, 2], C[1, :, 3] = S[a, :, 2], -S[a, :, 4], S[b, :, 2], -S[b, :, 4]
+        C[2, :, 4], C[2, :, 5] = S[a, :, 3], S[b, :, 3]
+        return np.einsum("dern,erp->ednp", C, self.T)
+
     def global_matrices(self, girder_nodes: np.ndarray, n_dof: int, element_weight=None) -> np.ndarray:
         """(3, n_dof, np): the nodal loads on the FE model's global DOFs (girder node ``girder_nodes[row]``)."""
         A = self.assemble(element_weight)
@@ -261,12 +273,13 @@ def deck_modal_forces_switching(op: DeckLoadOperator, girder_shapes, q_by_class,
     out = np.zeros((nm, nt))
     patterns, inverse = np.unique(classes, axis=0, return_inverse=True)
     inverse = inverse.ravel()
+    Ge = op.element_modal_matrices(girder_shapes)  # once: each pattern's G is then a weighted sum
     for p, pat in enumerate(patterns):
         steps = np.flatnonzero(inverse == p)
         for c in range(3):
             mask = (pat == c).astype(float)
             if not mask.any():
                 continue
-            G = op.modal_matrices(girder_shapes, mask)
+            G = np.tensordot(mask, Ge, axes=1)
             out[:, steps] += np.einsum("dmp,dpt->mt", G, q_by_class[c][:, :, steps])
     return out
