@@ -127,3 +127,21 @@ def test_writing_leaves_the_dataset_as_it_was(tmp_path):
     for n, (values, attrs) in before.items():
         np.testing.assert_array_equal(ds[n].values, values)
         assert ds[n].attrs == attrs and ds[n].dtype == np.float64
+
+
+def test_a_file_read_back_writes_again_as_it_was_and_signs_of_zero_agree(tmp_path):
+    from wvb.results import as_stored
+
+    ds = _histories()
+    ds["wheel_force_z"][0, 10] = -1.0  # rounds to zero at a step of 16 N
+    first = read_results(write_netcdf(ds, tmp_path / "a.nc"))
+    stored = as_stored(ds)
+    assert not np.signbit(stored.wheel_force_z.values[0, 10]) and not np.signbit(first.wheel_force_z.values[0, 10])
+    again = read_results(write_netcdf(first, tmp_path / "b.nc"))
+    for name in ds.data_vars:
+        np.testing.assert_array_equal(again[name].values, first[name].values)
+    # a static value taken from a packed history keeps no stale packing of its own
+    snap = first.isel(time=0)
+    snap["wheel_force_z"].values[:] = [1.3, 2.7]
+    back = read_results(write_netcdf(snap, tmp_path / "c.nc"))
+    np.testing.assert_array_equal(back.wheel_force_z.values, np.float32([1.3, 2.7]))  # not packed: as read

@@ -101,6 +101,7 @@ STEP_EXPONENT = {
 }
 _INT32_MAX = 2**31 - 1
 _FILL_INT32 = -(2**31)  # the packed value of a missing (NaN) sample
+_PACKING_ATTRS = ("_FillValue", "missing_value", "scale_factor", "add_offset")
 
 
 def storage_step(name: str) -> float | None:
@@ -166,12 +167,15 @@ def _rounded(ds: xr.Dataset, dtype=None) -> xr.Dataset:
             data[name] = v.data
             continue
         x = np.asarray(v.values, dtype=float)
-        with np.errstate(invalid="ignore"):
-            r = np.where(np.isfinite(x), np.round(x / step) * step, x)
+        with np.errstate(invalid="ignore"):  # + 0.0: a -0.0 is stored as 0, so as_stored gives 0 too
+            r = np.where(np.isfinite(x), np.round(x / step) * step + 0.0, x)
         data[name], steps[name] = (r if dtype is None else r.astype(dtype)), step
     out = ds.copy(data=data)  # new values, same variables: no re-alignment (27 assignments took 0.1 s)
     for name, step in steps.items():
-        out[name].attrs["quantization_step"] = step  # out's own attrs (a copy's)
+        attrs = out[name].attrs  # out's own (a copy's)
+        for key in _PACKING_ATTRS:  # the packing is ours (netcdf_encoding); one in attrs would clash or rescale
+            attrs.pop(key, None)
+        attrs["quantization_step"] = step
     return out
 
 
@@ -192,7 +196,9 @@ def write_netcdf(ds: xr.Dataset, path: str | Path) -> Path:
     """Write ``ds`` to ``path`` (time histories rounded to their step, packed or float32, compressed:
     :func:`netcdf_encoding`) through a temporary file in the same folder, renamed when complete."""
     enc = netcdf_encoding(ds)
-    out = _rounded(ds)
+    # a Dataset read from a file carries that file's encodings (e.g. a packing of values since changed):
+    # only netcdf_encoding's count
+    out = _rounded(ds).drop_encoding()
     return replace_atomically(lambda tmp: out.to_netcdf(tmp, engine=ENGINE, encoding=enc), path)
 
 
