@@ -159,6 +159,14 @@ def _interp_weights(x_pts: np.ndarray, x) -> tuple[np.ndarray, np.ndarray, np.nd
     return i0, i1, t
 
 
+#: where each row r of ``DeckLoadOperator.T`` goes, per load d (drag F_y, lift F_z, moment M_x): the element's
+#: end node ("a" or "b"), the DOF (ux…rz = 0…5) and the sign. Lateral: v, rz = dv/dx; vertical: w,
+#: ry = −dw/dx; torque: linear.
+_PLACEMENT = ((0, 0, "a", 1, 1.0), (0, 1, "a", 5, 1.0), (0, 2, "b", 1, 1.0), (0, 3, "b", 5, 1.0),
+              (1, 0, "a", 2, 1.0), (1, 1, "a", 4, -1.0), (1, 2, "b", 2, 1.0), (1, 3, "b", 4, -1.0),
+              (2, 4, "a", 3, 1.0), (2, 5, "b", 3, 1.0))
+
+
 @dataclass
 class DeckLoadOperator:
     """Consistent nodal loads of deck loads per length given at wind points.
@@ -210,20 +218,8 @@ class DeckLoadOperator:
         we = np.ones(len(self.elem_x0)) if element_weight is None else np.asarray(element_weight, float)
         Tw = self.T * we[:, None, None]
         A = np.zeros((3, self.n_rows, 6, self.T.shape[2]))
-        a, b = self.elem_a, self.elem_b
-        # lateral: v, rz = dv/dx
-        np.add.at(A[0], (a, 1), Tw[:, 0])
-        np.add.at(A[0], (a, 5), Tw[:, 1])
-        np.add.at(A[0], (b, 1), Tw[:, 2])
-        np.add.at(A[0], (b, 5), Tw[:, 3])
-        # vertical: w, ry = −dw/dx
-        np.add.at(A[1], (a, 2), Tw[:, 0])
-        np.add.at(A[1], (a, 4), -Tw[:, 1])
-        np.add.at(A[1], (b, 2), Tw[:, 2])
-        np.add.at(A[1], (b, 4), -Tw[:, 3])
-        # torque: linear
-        np.add.at(A[2], (a, 3), Tw[:, 4])
-        np.add.at(A[2], (b, 3), Tw[:, 5])
+        for d, r, end, dof, sign in _PLACEMENT:
+            np.add.at(A[d], (self.elem_a if end == "a" else self.elem_b, dof), sign * Tw[:, r])
         return A
 
     def modal_matrices(self, girder_shapes: np.ndarray, element_weight=None) -> np.ndarray:
@@ -236,14 +232,11 @@ class DeckLoadOperator:
 
     def element_modal_matrices(self, girder_shapes: np.ndarray) -> np.ndarray:
         """Ge (ne, 3, n_modes, np): each element's part of :meth:`modal_matrices`, which is linear in the
-        element weights: G(w) = Σ_e w_e Ge[e]. The shape coefficients picked per element and row of ``T`` are
-        those :meth:`assemble` places (v, rz; w, −ry; rx)."""
+        element weights: G(w) = Σ_e w_e Ge[e] (the shape coefficients placed as :meth:`assemble` does)."""
         S = np.asarray(girder_shapes, float)
-        a, b = self.elem_a, self.elem_b
-        C = np.zeros((3, len(a), 6, S.shape[1]))  # (load, element, row of T, mode)
-        C[0, :, 0], C[0, :, 1], C[0, :, 2], C[0, :, 3] = S[a, :, 1], S[a, :, 5], S[b, :, 1], S[b, :, 5]
-        C[1, :, 0], C[1, :, 1], C[1, :, 2], C[1, :, 3] = S[a, :, 2], -S[a, :, 4], S[b, :, 2], -S[b, :, 4]
-        C[2, :, 4], C[2, :, 5] = S[a, :, 3], S[b, :, 3]
+        C = np.zeros((3, len(self.elem_a), 6, S.shape[1]))  # (load, element, row of T, mode)
+        for d, r, end, dof, sign in _PLACEMENT:
+            C[d, :, r] = sign * S[self.elem_a if end == "a" else self.elem_b, :, dof]
         return np.einsum("dern,erp->ednp", C, self.T)
 
     def global_matrices(self, girder_nodes: np.ndarray, n_dof: int, element_weight=None) -> np.ndarray:

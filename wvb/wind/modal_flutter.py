@@ -74,12 +74,8 @@ def element_integrals(modal, modes=None) -> np.ndarray:
     over the elements is the whole deck's (the operator is linear in the element weights)."""
     idx = np.arange(modal.n_modes) if modes is None else np.asarray(modes, int)
     op, shapes, eta = _deck_projection(modal, idx)
-    ne = len(op.elem_x0)
-    out = np.empty((ne, 3, 3, len(idx), len(idx)))
-    for e in range(ne):
-        G = op.modal_matrices(shapes, np.eye(ne)[e]) * _SIGN[:, None, None]
-        out[e] = np.einsum("dip,pje->deij", G, eta)
-    return out
+    Ge = op.element_modal_matrices(shapes) * _SIGN[None, :, None, None]
+    return np.einsum("edip,pjf->edfij", Ge, eta)
 
 
 def _deck_projection(modal, idx):
