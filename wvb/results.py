@@ -156,20 +156,22 @@ def netcdf_encoding(ds: xr.Dataset) -> dict:
     return enc
 
 
-def _rounded(ds: xr.Dataset, dtype=None) -> xr.Dataset:
+def _rounded(ds: xr.Dataset, float32: bool = False) -> xr.Dataset:
     """``ds`` with each time history that has a :func:`storage_step` rounded to it (to nearest, ties to
-    even; NaN and infinities kept) in float64, or cast to ``dtype`` after, and the step in its
-    ``quantization_step`` attribute."""
+    even; NaN and infinities kept) in float64, and the step in its ``quantization_step`` attribute;
+    ``float32``: every floating-point time history then cast to float32, as a reader gets it back."""
     data, steps = {}, {}
     for name, v in ds.data_vars.items():
-        step = storage_step(name)
-        if step is None or not _is_history(v) or v.dtype.kind != "f":
-            data[name] = v.data
+        data[name] = v.data
+        if not _is_history(v) or v.dtype.kind != "f":
             continue
-        x = np.asarray(v.values, dtype=float)
-        with np.errstate(invalid="ignore"):  # + 0.0: a -0.0 is stored as 0, so as_stored gives 0 too
-            r = np.where(np.isfinite(x), np.round(x / step) * step + 0.0, x)
-        data[name], steps[name] = (r if dtype is None else r.astype(dtype)), step
+        step = storage_step(name)
+        if step is not None:
+            x = np.asarray(v.values, dtype=float)
+            with np.errstate(invalid="ignore"):  # + 0.0: a -0.0 is stored as 0, so as_stored gives 0 too
+                data[name], steps[name] = np.where(np.isfinite(x), np.round(x / step) * step + 0.0, x), step
+        if float32:
+            data[name] = np.asarray(data[name]).astype(np.float32)
     out = ds.copy(data=data)  # new values, same variables: no re-alignment (27 assignments took 0.1 s)
     for name, step in steps.items():
         attrs = out[name].attrs  # out's own (a copy's)
@@ -183,13 +185,9 @@ def as_stored(ds: xr.Dataset) -> xr.Dataset:
     """``ds`` with its values as :func:`write_netcdf` stores them and a reader gets them back (time histories
     rounded to their :func:`storage_step`, as float32), so that what is computed from it equals what is
     computed from the file read back."""
-    # packed or not, what is read back is float32 of the rounded value (the step is a power of two)
-    out = _rounded(ds, dtype=np.float32)
-    data = {name: v.data for name, v in out.data_vars.items()}
-    for name, enc in netcdf_encoding(ds).items():
-        if enc.get("dtype") == "float32" and name in data and data[name].dtype != np.float32:
-            data[name] = data[name].astype(np.float32)
-    return out.copy(data=data)
+    # packed (int32 × a float32 step) or float32, what is read back is float32 of the rounded value: the step
+    # is a power of two
+    return _rounded(ds, float32=True)
 
 
 def write_netcdf(ds: xr.Dataset, path: str | Path) -> Path:

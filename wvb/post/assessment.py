@@ -148,7 +148,7 @@ def bandpass(x, dt: float, band_hz=ACC_BAND_HZ, order: int = 2, axis: int = -1) 
     _check_cutoff("band-pass upper edge", hi, dt)
     if not lo < hi:
         raise ValueError(f"band-pass: the lower edge {lo:g} Hz must be below the upper edge {hi:g} Hz")
-    sos = butter_sos(int(order), (float(lo), float(hi)), "band", 1.0 / dt)
+    sos = butter_sos(order, (lo, hi), "band", 1.0 / dt)
     return signal.sosfiltfilt(sos, np.asarray(x, float), axis=axis)
 
 

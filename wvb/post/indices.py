@@ -181,7 +181,8 @@ def butter_sos(order: int, edges_hz: float | tuple, btype: str, fs: float) -> np
     sampling rate ``fs`` [Hz], in second-order sections (``scipy.signal.butter``). The design is cached (it
     costs ~1.4 ms and a run's report asks for the same few filters about 30 times); each call gets a copy,
     which scipy's filters need writable."""
-    return _butter_sos(order, edges_hz, btype, fs).copy()
+    edges = tuple(float(e) for e in edges_hz) if np.ndim(edges_hz) else float(edges_hz)  # hashable, one key
+    return _butter_sos(int(order), edges, btype, float(fs)).copy()
 
 
 def lowpass(x, dt: float, cutoff_hz: float | None, order: int = 4, axis: int = -1) -> np.ndarray:
@@ -198,7 +199,7 @@ def lowpass(x, dt: float, cutoff_hz: float | None, order: int = 4, axis: int = -
         return x
     if not cutoff_hz > 0:
         raise ValueError(f"cutoff_hz: must be > 0 Hz, got {cutoff_hz}")
-    sos = butter_sos(int(order), float(cutoff_hz), "low", fs)
+    sos = butter_sos(order, cutoff_hz, "low", fs)
     # odd-extension padding of 4 cut-off periods: the start-up transient dies out before the record begins
     padlen = min(max(3 * (2 * len(sos) + 1), int(round(4 * fs / cutoff_hz))), x.shape[axis] - 1)
     return signal.sosfiltfilt(sos, x, axis=axis, padlen=padlen)
